@@ -1,0 +1,73 @@
+"""Root of the command tree.
+
+Core command groups live one per module in this package and are attached here; plugins add theirs through the
+``register_commands(cli)`` hook. Every listing command takes ``--json`` with a documented shape
+(docs/cli-json.md).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from .. import __version__
+from ._common import ErrorReportingGroup, State
+from . import config_cmd, dataset_cmd, plugins_cmd
+
+app = typer.Typer(
+    name="omnidex",
+    cls=ErrorReportingGroup,
+    help="OmniDex: semantic dexterous grasp synthesis (taxonomy-, contact- and affordance-aware).",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"omnidex {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def root(
+    ctx: typer.Context,
+    config: Optional[Path] = typer.Option(
+        None, "--config", "-c", help="Stack config TOML (default: $OMNIDEX_CONFIG, else ./omnidex.toml).",
+        dir_okay=False),
+    set_: list[str] = typer.Option([], "--set", "-s", help="Override a config key, e.g. --set hand=dlr_hit2."),
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="Print the version and exit."),
+) -> None:
+    ctx.obj = State(config_path=config, overrides=list(set_))
+
+
+plugins_cmd.attach(app)
+config_cmd.attach(app)
+dataset_cmd.attach(app)
+
+_plugin_commands_added = False
+
+
+def _add_plugin_commands() -> None:
+    """Let plugins add commands (``register_commands`` hook); a failing plugin is reported, not fatal."""
+    global _plugin_commands_added
+    if _plugin_commands_added:
+        return
+    _plugin_commands_added = True
+    from ..plugins import LoadFailure, registry
+
+    reg = registry()
+    for impl in reg.pm.hook.register_commands.get_hookimpls():
+        try:
+            impl.function(**{arg: app for arg in impl.argnames})
+        except Exception as exc:
+            reg.failures.append(LoadFailure(impl.plugin_name, None, f"register_commands raised {exc!r}"))
+
+
+def main() -> None:
+    _add_plugin_commands()
+    app()

@@ -1,0 +1,168 @@
+"""The stack config: which plugin fills each role, plus run-wide settings.
+
+Precedence (lowest first): built-in defaults < TOML file < ``--set key=value`` overrides. The file is the
+``--config`` path, else ``$OMNIDEX_CONFIG``, else ``./omnidex.toml`` when it exists. Defaults run offline on a
+CPU: hand ``leap``, simulator ``mujoco``, reasoner ``offline``, encoders ``pointnet`` + ``minilm``.
+
+Plugin names that a user sets (file or override) are checked against the plugin registry at load time; an
+unknown name is an error naming the key and the available names. Defaults are resolved when used.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from .errors import ConfigError
+from .plugins import PluginRegistry, kind_noun
+
+__all__ = ["StackConfig", "EncodersConfig", "load_config", "PLUGIN_KEYS", "CONFIG_ENV", "parse_override"]
+
+CONFIG_ENV = "OMNIDEX_CONFIG"
+DEFAULT_FILE = "omnidex.toml"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class EncodersConfig(_Strict):
+    pointcloud: str = Field("pointnet", description="point-cloud encoder plugin")
+    text: str = Field("minilm", description="text encoder plugin")
+
+
+class StackConfig(_Strict):
+    """Which plugin plays each role, and run-wide settings."""
+
+    hand: str = Field("leap", description="hand plugin")
+    sim: str = Field("mujoco", description="simulator plugin used for validation")
+    reasoner: str = Field("offline", description="reasoning (LMM) backend plugin")
+    objects: str = Field("builtin", description="object source plugin")
+    encoders: EncodersConfig = Field(default_factory=EncodersConfig)
+    seed: int = Field(0, ge=0, description="global random seed")
+    device: Literal["auto", "cpu", "cuda"] = Field("auto", description="torch device; auto = cuda if present")
+
+    def plugin_choice(self, key: str) -> str:
+        value: Any = self
+        for part in key.split("."):
+            value = getattr(value, part)
+        return value
+
+    def explicitly_set(self, key: str) -> bool:
+        """Whether ``key`` (dotted) was given by the user rather than left at its default."""
+        node: BaseModel = self
+        parts = key.split(".")
+        for part in parts[:-1]:
+            if part not in node.model_fields_set:
+                return False
+            node = getattr(node, part)
+        return parts[-1] in node.model_fields_set
+
+
+#: Config keys that name a plugin, and the plugin kind each names.
+PLUGIN_KEYS: dict[str, str] = {
+    "hand": "hands",
+    "sim": "sims",
+    "reasoner": "llms",
+    "objects": "objects",
+    "encoders.pointcloud": "encoders",
+    "encoders.text": "encoders",
+}
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``key=value`` -> (key, value); the value is read as a TOML literal when it is one, else as a string."""
+    if "=" not in text:
+        raise ConfigError(f"override {text!r} must look like key=value (e.g. hand=leap)")
+    key, raw = text.split("=", 1)
+    key, raw = key.strip(), raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def _set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
+    node = data
+    parts = key.split(".")
+    for part in parts[:-1]:
+        nxt = node.setdefault(part, {})
+        if not isinstance(nxt, dict):
+            raise ConfigError(f"cannot set {key!r}: {part!r} is not a table")
+        node = nxt
+    node[parts[-1]] = value
+
+
+def _allowed_keys(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
+    for part in loc[:-1]:
+        field = model.model_fields.get(str(part))
+        ann = getattr(field, "annotation", None)
+        if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
+            return []
+        model = ann
+    return sorted(model.model_fields)
+
+
+def _format_validation_error(err: ValidationError, source: str) -> str:
+    lines = []
+    for e in err.errors():
+        key = ".".join(str(p) for p in e["loc"])
+        if e["type"] == "extra_forbidden":
+            allowed = ", ".join(_allowed_keys(StackConfig, e["loc"]))
+            lines.append(f"{source}: unknown key {key!r}; allowed keys: {allowed}")
+        else:
+            lines.append(f"{source}: {key}: {e['msg']} (got {e.get('input')!r})")
+    return "; ".join(lines)
+
+
+def resolve_config_path(path: str | os.PathLike[str] | None) -> Path | None:
+    if path is not None:
+        return Path(path)
+    env = os.environ.get(CONFIG_ENV)
+    if env:
+        return Path(env)
+    local = Path(DEFAULT_FILE)
+    return local if local.is_file() else None
+
+
+def load_config(path: str | os.PathLike[str] | None = None, overrides: list[str] | dict[str, Any] | None = None,
+                registry: PluginRegistry | None = None) -> tuple[StackConfig, Path | None]:
+    """Load the stack config; returns it with the file it came from (None = defaults only).
+
+    With ``registry`` given, every plugin name that the file or the overrides set must be registered.
+    """
+    file = resolve_config_path(path)
+    data: dict[str, Any] = {}
+    source = str(file) if file else "config"
+    if file is not None:
+        try:
+            data = tomllib.loads(file.read_text())
+        except FileNotFoundError:
+            raise ConfigError(f"config file {file} does not exist") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError(f"{file}: not valid TOML: {exc}") from None
+    items = overrides.items() if isinstance(overrides, dict) else (parse_override(o) for o in overrides or [])
+    for key, value in items:
+        _set_dotted(data, key, value)
+    try:
+        cfg = StackConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_validation_error(exc, source)) from None
+    if registry is not None:
+        check_plugin_names(cfg, registry, source)
+    return cfg, file
+
+
+def check_plugin_names(cfg: StackConfig, registry: PluginRegistry, source: str = "config") -> None:
+    for key, kind in PLUGIN_KEYS.items():
+        if not cfg.explicitly_set(key):
+            continue
+        name = cfg.plugin_choice(key)
+        if not registry.has(kind, name):
+            names = ", ".join(registry.names(kind)) or "(none installed)"
+            raise ConfigError(f"{source}: {key} = {name!r} is not a known {kind_noun(kind)}; available: {names}")

@@ -1,0 +1,254 @@
+"""Append-only, crash-safe dataset directory.
+
+Layout::
+
+    DIR/manifest.json                 schema version, stack config, software versions, seed, job parameters
+    DIR/<table>/<unit>.parquet        one part file per completed work unit (e.g. object x grasp type x batch)
+    DIR/<table>/_plan.json            optional: the unit keys a job intends to write (for progress / info)
+
+A part is written to a hidden temporary file and then hard-linked into place (which fails if the name exists),
+so a crash leaves at most a hidden ``.tmp-*`` file that every reader ignores, and two writers of the same unit
+can never both land: a unit is written exactly once. A unit is complete iff its part file exists, so a writer
+resumes by skipping ``completed_units()``. Part files are plain Parquet, readable by pandas, DuckDB, Hugging Face
+datasets and Ray Data (they skip dot-files, as pyarrow does).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import importlib.metadata as md
+import json
+import os
+import platform
+import re
+import uuid
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+from urllib.parse import quote, unquote
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..errors import DatasetError
+
+__all__ = ["DatasetStore", "Manifest", "SCHEMA_VERSION", "MANIFEST_NAME", "software_versions"]
+
+SCHEMA_VERSION = 1
+MANIFEST_NAME = "manifest.json"
+PLAN_NAME = "_plan.json"
+_TMP_PREFIX = ".tmp-"
+_TABLE_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
+_TRACKED_DISTS = ("omnidex", "torch", "numpy", "pyarrow", "pytorch-kinematics", "trimesh", "mujoco", "pybullet",
+                  "sapien", "coacd", "diffusers", "litellm", "ray")
+
+
+def software_versions() -> dict[str, str]:
+    """Versions of Python and of the installed distributions that shape results."""
+    out = {"python": platform.python_version()}
+    for dist in _TRACKED_DISTS:
+        try:
+            out[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            pass
+    return out
+
+
+class Manifest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    format: str = "omnidex-dataset"
+    schema_version: int = SCHEMA_VERSION
+    created: str = Field(default_factory=lambda: _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+    seed: int = 0
+    stack: dict[str, Any] = Field(default_factory=dict)
+    params: dict[str, Any] = Field(default_factory=dict, description="job parameters that define the units")
+    versions: dict[str, str] = Field(default_factory=software_versions)
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f"{_TMP_PREFIX}{uuid.uuid4().hex}-{path.name}")
+    with open(tmp, "w") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def _unit_file(key: str) -> str:
+    if not key:
+        raise DatasetError("a unit key must be a non-empty string")
+    return quote(key, safe="-_.,=+@") + ".parquet"
+
+
+def _unit_key(filename: str) -> str:
+    return unquote(filename[: -len(".parquet")])
+
+
+class DatasetStore:
+    """A dataset directory. Use ``create`` to start or resume a job, ``open`` to read one."""
+
+    def __init__(self, root: str | os.PathLike[str], manifest: Manifest):
+        self.root = Path(root)
+        self.manifest = manifest
+
+    # -- opening ---------------------------------------------------------------------------------------------
+    @classmethod
+    def create(cls, root: str | os.PathLike[str], *, seed: int = 0, stack: Mapping[str, Any] | None = None,
+               params: Mapping[str, Any] | None = None) -> DatasetStore:
+        """Start a dataset, or resume one whose manifest has the same seed, stack and parameters."""
+        root = Path(root)
+        want = Manifest(seed=seed, stack=dict(stack or {}), params=dict(params or {}))
+        if (root / MANIFEST_NAME).exists():
+            store = cls.open(root)
+            have = store.manifest
+            # Compare through JSON so tuples/lists and int/float spellings match what is on disk.
+            for name in ("seed", "stack", "params"):
+                a = json.loads(json.dumps(getattr(have, name), default=str))
+                b = json.loads(json.dumps(getattr(want, name), default=str))
+                if a != b:
+                    raise DatasetError(
+                        f"{root / MANIFEST_NAME}: cannot resume, {name} differs (dataset has {a!r}, this run "
+                        f"asks for {b!r}); use a new output directory")
+            return store
+        root.mkdir(parents=True, exist_ok=True)
+        _atomic_write_text(root / MANIFEST_NAME, want.model_dump_json(indent=2))
+        return cls(root, want)
+
+    @classmethod
+    def open(cls, root: str | os.PathLike[str]) -> DatasetStore:
+        root = Path(root)
+        path = root / MANIFEST_NAME
+        if not path.is_file():
+            raise DatasetError(f"{root} is not an OmniDex dataset (no {MANIFEST_NAME})")
+        try:
+            raw = json.loads(path.read_text())
+        except json.JSONDecodeError as exc:
+            raise DatasetError(f"{path}: not valid JSON: {exc}") from None
+        version = raw.get("schema_version")
+        if version != SCHEMA_VERSION:
+            raise DatasetError(f"{path}: schema_version {version!r} is not supported (this OmniDex reads "
+                               f"{SCHEMA_VERSION})")
+        try:
+            manifest = Manifest.model_validate(raw)
+        except Exception as exc:
+            raise DatasetError(f"{path}: invalid manifest: {exc}") from None
+        return cls(root, manifest)
+
+    # -- tables and units ------------------------------------------------------------------------------------
+    def table_dir(self, table: str) -> Path:
+        if not _TABLE_RE.match(table):
+            raise DatasetError(f"invalid table name {table!r} (letters, digits, '_', '.', '-')")
+        return self.root / table
+
+    def tables(self) -> list[str]:
+        return sorted(p.name for p in self.root.iterdir()
+                      if p.is_dir() and _TABLE_RE.match(p.name) and not p.name.startswith((".", "_")))
+
+    def unit_path(self, table: str, key: str) -> Path:
+        return self.table_dir(table) / _unit_file(key)
+
+    def has_unit(self, table: str, key: str) -> bool:
+        return self.unit_path(table, key).exists()
+
+    def part_files(self, table: str) -> list[Path]:
+        d = self.table_dir(table)
+        if not d.is_dir():
+            return []
+        return sorted(p for p in d.iterdir() if p.suffix == ".parquet" and not p.name.startswith((".", "_")))
+
+    def completed_units(self, table: str) -> set[str]:
+        return {_unit_key(p.name) for p in self.part_files(table)}
+
+    def temp_files(self) -> list[Path]:
+        return sorted(p for p in self.root.rglob(f"{_TMP_PREFIX}*"))
+
+    def write_unit(self, table: str, key: str, data: pa.Table | Sequence[Mapping[str, Any]],
+                   schema: pa.Schema | None = None) -> Path:
+        """Write one unit's rows as a part file, atomically and at most once.
+
+        ``data`` is a pyarrow Table or a list of row dicts (then ``schema`` is needed for an empty list). Raises
+        ``DatasetError`` if the unit already exists: the store is append-only.
+        """
+        if not isinstance(data, pa.Table):
+            rows = list(data)
+            if not rows and schema is None:
+                raise DatasetError(f"unit {key!r} of table {table!r}: an empty unit needs a schema")
+            data = pa.Table.from_pylist(rows, schema=schema)
+        elif schema is not None:
+            data = data.cast(schema)
+        final = self.unit_path(table, key)
+        final.parent.mkdir(parents=True, exist_ok=True)
+        meta = dict(data.schema.metadata or {})
+        meta[b"omnidex.unit"] = key.encode()
+        meta[b"omnidex.schema_version"] = str(SCHEMA_VERSION).encode()
+        data = data.replace_schema_metadata(meta)
+        tmp = final.with_name(f"{_TMP_PREFIX}{uuid.uuid4().hex}.parquet")
+        try:
+            pq.write_table(data, tmp)
+            with open(tmp, "rb") as fh:
+                os.fsync(fh.fileno())
+            try:
+                os.link(tmp, final)  # atomic, and refuses to replace an existing unit
+            except FileExistsError:
+                raise DatasetError(f"{final}: unit {key!r} already exists in table {table!r} "
+                                   "(datasets are append-only; skip completed_units() when resuming)") from None
+            except OSError:  # file systems without hard links: rename (still atomic, not exclusive)
+                if final.exists():
+                    raise DatasetError(f"{final}: unit {key!r} already exists in table {table!r}") from None
+                os.replace(tmp, final)
+        finally:
+            tmp.unlink(missing_ok=True)
+        return final
+
+    # -- plan ------------------------------------------------------------------------------------------------
+    def set_plan(self, table: str, keys: Iterable[str]) -> None:
+        """Record which units a job intends to write (merged with any earlier plan)."""
+        d = self.table_dir(table)
+        d.mkdir(parents=True, exist_ok=True)
+        merged = list(dict.fromkeys([*self.planned_units(table), *keys]))
+        _atomic_write_text(d / PLAN_NAME, json.dumps({"units": merged}))
+
+    def planned_units(self, table: str) -> list[str]:
+        path = self.table_dir(table) / PLAN_NAME
+        if not path.is_file():
+            return []
+        return list(json.loads(path.read_text())["units"])
+
+    # -- reading ---------------------------------------------------------------------------------------------
+    def read(self, table: str, columns: Sequence[str] | None = None) -> pa.Table:
+        """All completed rows of ``table`` (an empty table when none)."""
+        files = self.part_files(table)
+        if not files:
+            return pa.table({})
+        schema = pa.unify_schemas([pq.read_schema(f) for f in files], promote_options="permissive")
+        parts = [pq.read_table(f, columns=columns, schema=None) for f in files]
+        parts = [p.cast(pa.schema([schema.field(n) for n in p.column_names])) for p in parts]
+        out = pa.concat_tables(parts, promote_options="permissive")
+        return out.replace_schema_metadata(None)
+
+    def to_pandas(self, table: str, columns: Sequence[str] | None = None):
+        return self.read(table, columns).to_pandas()
+
+    def row_count(self, table: str) -> int:
+        return sum(pq.ParquetFile(f).metadata.num_rows for f in self.part_files(table))
+
+    def info(self) -> dict[str, Any]:
+        """The documented ``omnidex dataset info --json`` shape (docs/cli-json.md)."""
+        tables = {}
+        for t in self.tables():
+            done = sorted(self.completed_units(t))
+            plan = self.planned_units(t)
+            pending = [k for k in plan if k not in set(done)]
+            tables[t] = {
+                "rows": self.row_count(t),
+                "units_complete": len(done),
+                "units_planned": len(plan) if plan else None,
+                "complete": (not pending) if plan else None,
+                "units": {"complete": done, "pending": pending},
+            }
+        m = self.manifest
+        return {"schema": 1, "path": str(self.root), "format": m.format, "schema_version": m.schema_version,
+                "created": m.created, "seed": m.seed, "stack": m.stack, "params": m.params, "versions": m.versions,
+                "tables": tables, "temp_files": len(self.temp_files())}
