@@ -146,23 +146,27 @@ def load_config(path: str | os.PathLike[str] | None = None, overrides: list[str]
             raise ConfigError(f"config file {file} does not exist") from None
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"{file}: not valid TOML: {exc}") from None
-    items = overrides.items() if isinstance(overrides, dict) else (parse_override(o) for o in overrides or [])
+    items = list(overrides.items() if isinstance(overrides, dict) else (parse_override(o) for o in overrides or []))
     for key, value in items:
         _set_dotted(data, key, value)
+    override_keys = {key for key, _ in items}
     try:
         cfg = StackConfig.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(_format_validation_error(exc, source)) from None
     if registry is not None:
-        check_plugin_names(cfg, registry, source)
+        check_plugin_names(cfg, registry, source, override_keys)
     return cfg, file
 
 
-def check_plugin_names(cfg: StackConfig, registry: PluginRegistry, source: str = "config") -> None:
+def check_plugin_names(cfg: StackConfig, registry: PluginRegistry, source: str = "config",
+                       override_keys: set[str] = frozenset()) -> None:
+    """Every plugin name the user set must be registered (the message names the key and the choices)."""
     for key, kind in PLUGIN_KEYS.items():
         if not cfg.explicitly_set(key):
             continue
         name = cfg.plugin_choice(key)
         if not registry.has(kind, name):
             names = ", ".join(registry.names(kind)) or "(none installed)"
-            raise ConfigError(f"{source}: {key} = {name!r} is not a known {kind_noun(kind)}; available: {names}")
+            where = "--set" if key in override_keys else source
+            raise ConfigError(f"{where}: {key} = {name!r} is not a known {kind_noun(kind)}; available: {names}")

@@ -1,0 +1,32 @@
+# Two commands on a fresh machine:  `make demo`  (installs on first use, runs the default stack)
+#                                   `make test`  (installs on first use, runs the test suite; CI calls this)
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.omnidex-installed
+OUT    ?= out
+
+.PHONY: install test demo bench clean
+
+install: $(STAMP)
+
+# torch is pinned to the CPU build first: an unpinned torch would pull a multi-GB CUDA build.
+$(STAMP): pyproject.toml setup.py examples/omnidex-example-hand/pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q torch==2.13.0
+	$(BIN)/python -m pip install -q -e ".[all,dev]"
+	$(BIN)/python -m pip install -q -e examples/omnidex-example-hand
+	touch $(STAMP)
+
+test: $(STAMP)
+	OMP_NUM_THREADS=1 MUJOCO_GL=egl $(BIN)/python -m pytest -q
+
+demo: $(STAMP)
+	OMP_NUM_THREADS=1 MUJOCO_GL=egl ./scripts/demo.sh $(OUT)
+
+bench: $(STAMP)
+	OMP_NUM_THREADS=1 MUJOCO_GL=egl ./scripts/bench.sh
+
+clean:
+	rm -rf $(VENV) $(OUT) .pytest_cache
