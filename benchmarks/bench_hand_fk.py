@@ -1,0 +1,65 @@
+"""Batched forward kinematics + world-frame surface points for every registered hand (CPU, 1 torch thread).
+
+    python benchmarks/bench_hand_fk.py [--batch 1024] [--repeats 20] [--grad]
+
+Prints, per hand: milliseconds (median of the repeats) for one ``HandModel.forward`` on ``batch`` random
+configurations (wrist pose + joints within limits) returning link poses, surface points, contact points and
+normals, fingertips and self-collision spheres; with ``--grad`` also forward + backward of a scalar loss.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import torch
+
+
+def bench(hand, batch: int, repeats: int, grad: bool) -> dict:
+    g = torch.Generator().manual_seed(0)
+    q = hand.random_q(batch, g)
+    pos = torch.randn(batch, 3, generator=g) * 0.1
+    r6 = torch.randn(batch, 6, generator=g)
+    hand.forward(pos, r6, q)  # warm-up
+    fwd, bwd = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        with torch.no_grad():
+            st = hand.forward(pos, r6, q)
+        fwd.append((time.perf_counter() - t0) * 1e3)
+        if grad:
+            qq, pp, rr = (x.clone().requires_grad_(True) for x in (q, pos, r6))
+            t0 = time.perf_counter()
+            s = hand.forward(pp, rr, qq)
+            (s.surface_points.square().sum() + s.fingertips.sum()).backward()
+            bwd.append((time.perf_counter() - t0) * 1e3)
+    return {"points": st.surface_points.shape[1], "links": len(hand.link_names), "fwd_ms": statistics.median(fwd),
+            "fwd_bwd_ms": statistics.median(bwd) if bwd else None}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--batch", type=int, default=1024)
+    ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--grad", action="store_true", help="also time forward + backward")
+    ap.add_argument("--device", default="cpu")
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    from omnidex_core.plugins import registry
+
+    reg = registry()
+    print(f"batch {args.batch}, torch {torch.__version__}, threads {torch.get_num_threads()}, device {args.device}")
+    for entry in reg.entries("hands"):
+        if not entry.available:
+            print(f"{entry.name:10s} skipped: {entry.reason}")
+            continue
+        hand = entry.create().to(args.device)
+        r = bench(hand, args.batch, args.repeats, args.grad)
+        extra = f"   fwd+bwd {r['fwd_bwd_ms']:8.1f} ms" if r["fwd_bwd_ms"] is not None else ""
+        print(f"{entry.name:10s} {r['links']:3d} links {r['points']:5d} surface pts   FK+surface {r['fwd_ms']:8.1f} ms"
+              + extra)
+
+
+if __name__ == "__main__":
+    main()

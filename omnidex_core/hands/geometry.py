@@ -1,0 +1,218 @@
+"""Collision primitives of a link: exact surface sampling, signed distance (numpy and torch), covering spheres.
+
+Boxes, cylinders and spheres are sampled analytically (points exactly on the surface, exact outward normals);
+meshes through trimesh. Sampling is deterministic for a given seed. Signed distance is negative inside.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .urdf import Geom
+
+__all__ = ["sample_surface", "signed_distance_np", "covering_spheres", "geom_trimesh", "primitive_table",
+           "signed_distance_torch"]
+
+
+def geom_trimesh(g: Geom):
+    """The geometry as a trimesh in the link frame."""
+    import trimesh
+
+    if g.kind == "box":
+        m = trimesh.creation.box(extents=g.params)
+    elif g.kind == "cylinder":
+        m = trimesh.creation.cylinder(radius=g.params[0], height=g.params[1], sections=32)
+    elif g.kind == "sphere":
+        m = trimesh.creation.icosphere(subdivisions=3, radius=g.params[0])
+    else:
+        m = trimesh.load(g.mesh, force="mesh")
+        m.apply_scale(g.params)
+    m.apply_transform(g.T_link_geom)
+    return m
+
+
+def _area(g: Geom) -> float:
+    if g.kind == "box":
+        x, y, z = g.params
+        return 2 * (x * y + y * z + x * z)
+    if g.kind == "cylinder":
+        r, h = g.params
+        return 2 * math.pi * r * h + 2 * math.pi * r * r
+    if g.kind == "sphere":
+        return 4 * math.pi * g.params[0] ** 2
+    return float(geom_trimesh(g).area)
+
+
+def _sample_one(g: Geom, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """n points and outward normals on one primitive, in the link frame."""
+    if g.kind == "box":
+        h = np.asarray(g.params) / 2
+        areas = np.array([h[1] * h[2], h[1] * h[2], h[0] * h[2], h[0] * h[2], h[0] * h[1], h[0] * h[1]])
+        face = rng.choice(6, size=n, p=areas / areas.sum())
+        p = rng.uniform(-1, 1, size=(n, 3)) * h
+        nrm = np.zeros((n, 3))
+        ax = face // 2
+        sign = np.where(face % 2 == 0, 1.0, -1.0)
+        p[np.arange(n), ax] = sign * h[ax]
+        nrm[np.arange(n), ax] = sign
+    elif g.kind == "sphere":
+        v = rng.normal(size=(n, 3))
+        nrm = v / np.linalg.norm(v, axis=1, keepdims=True)
+        p = nrm * g.params[0]
+    elif g.kind == "cylinder":
+        r, hl = g.params[0], g.params[1] / 2
+        side = 2 * math.pi * r * 2 * hl
+        cap = math.pi * r * r
+        which = rng.choice(3, size=n, p=np.array([side, cap, cap]) / (side + 2 * cap))
+        th = rng.uniform(0, 2 * math.pi, n)
+        rr = r * np.sqrt(rng.uniform(0, 1, n))
+        z = rng.uniform(-hl, hl, n)
+        p = np.stack([r * np.cos(th), r * np.sin(th), z], 1)
+        nrm = np.stack([np.cos(th), np.sin(th), np.zeros(n)], 1)
+        for k, s in ((1, 1.0), (2, -1.0)):
+            m = which == k
+            p[m] = np.stack([rr[m] * np.cos(th[m]), rr[m] * np.sin(th[m]), np.full(m.sum(), s * hl)], 1)
+            nrm[m] = np.array([0, 0, s])
+    else:
+        import trimesh
+
+        mesh = trimesh.load(g.mesh, force="mesh")
+        mesh.apply_scale(g.params)
+        p, fi = trimesh.sample.sample_surface(mesh, n, seed=int(rng.integers(2**31)))
+        nrm = mesh.face_normals[fi]
+    R, t = g.T_link_geom[:3, :3], g.T_link_geom[:3, 3]
+    return p @ R.T + t, nrm @ R.T
+
+
+def signed_distance_np(geoms: tuple[Geom, ...] | list[Geom], points: np.ndarray) -> np.ndarray:
+    """Signed distance (N,) from link-frame points (N, 3) to the union of the geoms; negative inside."""
+    points = np.asarray(points, dtype=float)
+    best = np.full(len(points), np.inf)
+    for g in geoms:
+        Tinv = np.linalg.inv(g.T_link_geom)
+        q = points @ Tinv[:3, :3].T + Tinv[:3, 3]
+        if g.kind == "box":
+            d = np.abs(q) - np.asarray(g.params) / 2
+            outside = np.linalg.norm(np.maximum(d, 0), axis=1)
+            inside = np.minimum(d.max(axis=1), 0)
+            s = outside + inside
+        elif g.kind == "sphere":
+            s = np.linalg.norm(q, axis=1) - g.params[0]
+        elif g.kind == "cylinder":
+            d = np.stack([np.linalg.norm(q[:, :2], axis=1) - g.params[0], np.abs(q[:, 2]) - g.params[1] / 2], 1)
+            s = np.linalg.norm(np.maximum(d, 0), axis=1) + np.minimum(d.max(axis=1), 0)
+        else:
+            import trimesh
+
+            mesh = trimesh.load(g.mesh, force="mesh")
+            mesh.apply_scale(g.params)
+            s = -trimesh.proximity.signed_distance(mesh, q)  # trimesh: positive inside
+        best = np.minimum(best, s)
+    return best
+
+
+def sample_surface(geoms: tuple[Geom, ...] | list[Geom], n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """n points (n, 3) and outward normals on the outer surface of the union of ``geoms`` (link frame).
+
+    Points are spread by area; points that fall inside another primitive of the same link are dropped and
+    replaced, so every point is on the union's boundary. Deterministic for a given seed.
+    """
+    if n == 0 or not geoms:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    rng = np.random.default_rng(seed)
+    areas = np.array([_area(g) for g in geoms])
+    pts, nrms = [], []
+    have = 0
+    for _ in range(8):
+        m = max(2 * (n - have), 16)
+        counts = rng.multinomial(m, areas / areas.sum())
+        for g, c in zip(geoms, counts):
+            if c == 0:
+                continue
+            p, nr = _sample_one(g, int(c), rng)
+            others = [o for o in geoms if o is not g]
+            if others:
+                keep = signed_distance_np(others, p + 1e-5 * nr) > 0
+                p, nr = p[keep], nr[keep]
+            pts.append(p)
+            nrms.append(nr)
+            have += len(p)
+        if have >= n:
+            break
+    p, nr = np.concatenate(pts), np.concatenate(nrms)
+    idx = np.sort(rng.permutation(len(p))[:n])
+    return p[idx], nr[idx]
+
+
+def covering_spheres(geoms: tuple[Geom, ...] | list[Geom]) -> list[tuple[np.ndarray, float]]:
+    """A few spheres (centre in the link frame, radius) along each primitive, for self-collision checks."""
+    out: list[tuple[np.ndarray, float]] = []
+    for g in geoms:
+        R, t = g.T_link_geom[:3, :3], g.T_link_geom[:3, 3]
+        if g.kind == "sphere":
+            out.append((t.copy(), float(g.params[0])))
+            continue
+        if g.kind == "cylinder":
+            half = np.array([g.params[0], g.params[0], g.params[1] / 2])
+        elif g.kind == "box":
+            half = np.asarray(g.params) / 2
+        else:
+            b = geom_trimesh(g).bounds
+            half = (b[1] - b[0]) / 2
+            t = (b[0] + b[1]) / 2
+            R = np.eye(3)
+        order = np.argsort(half)
+        long_ax = order[2]
+        r = float(half[order[1]])
+        length = 2 * half[long_ax]
+        k = max(1, int(math.ceil(length / (2 * r))))
+        for i in range(k):
+            c = np.zeros(3)
+            c[long_ax] = -half[long_ax] + (i + 0.5) * length / k if k > 1 else 0.0
+            out.append((R @ c + t, r))
+    return out
+
+
+def primitive_table(geoms_per_link: list[tuple[Geom, ...]]):
+    """Pack primitives for the torch SDF: (link index (G,), T_link_geom inverse (G,4,4), kind (G,), params (G,3))."""
+    li, Tinv, kind, params = [], [], [], []
+    codes = {"box": 0, "sphere": 1, "cylinder": 2}
+    for i, gs in enumerate(geoms_per_link):
+        for g in gs:
+            if g.kind not in codes:
+                continue
+            li.append(i)
+            Tinv.append(np.linalg.inv(g.T_link_geom))
+            kind.append(codes[g.kind])
+            p = list(g.params) + [0.0] * (3 - len(g.params))
+            if g.kind == "box":
+                p = [v / 2 for v in g.params]
+            elif g.kind == "cylinder":
+                p = [g.params[0], g.params[1] / 2, 0.0]
+            params.append(p)
+    return (np.asarray(li, dtype=np.int64), np.asarray(Tinv).reshape(-1, 4, 4), np.asarray(kind, dtype=np.int64),
+            np.asarray(params, dtype=float).reshape(-1, 3))
+
+
+def signed_distance_torch(points, T_world_geom_inv, kind, params):
+    """Signed distance of world points (B, N, 3) to each primitive; returns (B, N, G). Negative inside.
+
+    ``T_world_geom_inv`` (B, G, 4, 4) maps world to primitive frame; ``kind`` (G,) 0 box, 1 sphere, 2 cylinder;
+    ``params`` (G, 3) box half extents / sphere radius / cylinder (radius, half length).
+    """
+    import torch
+
+    q = torch.einsum("bgij,bnj->bngi", T_world_geom_inv[..., :3, :3], points) + T_world_geom_inv[:, None, :, :3, 3]
+    eps = 1e-12
+    # box
+    d = q.abs() - params[None, None]
+    box = torch.sqrt((d.clamp(min=0) ** 2).sum(-1) + eps) + d.amax(-1).clamp(max=0)
+    sph = torch.sqrt((q ** 2).sum(-1) + eps) - params[None, None, :, 0]
+    rad = torch.sqrt((q[..., :2] ** 2).sum(-1) + eps) - params[None, None, :, 0]
+    ax = q[..., 2].abs() - params[None, None, :, 1]
+    dc = torch.stack([rad, ax], -1)
+    cyl = torch.sqrt((dc.clamp(min=0) ** 2).sum(-1) + eps) + dc.amax(-1).clamp(max=0)
+    k = kind[None, None]
+    return torch.where(k == 0, box, torch.where(k == 1, sph, cyl))
