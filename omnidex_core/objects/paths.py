@@ -1,0 +1,41 @@
+"""Where objects and caches live on disk, and atomic writes."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+__all__ = ["CACHE_ENV", "OBJECTS_ENV", "cache_root", "objects_root", "atomic_write_bytes"]
+
+CACHE_ENV = "OMNIDEX_CACHE"
+OBJECTS_ENV = "OMNIDEX_OBJECTS"
+
+
+def cache_root() -> Path:
+    """``$OMNIDEX_CACHE``, else ``~/.cache/omnidex`` (convex decompositions, SDF grids)."""
+    env = os.environ.get(CACHE_ENV)
+    return Path(env) if env else Path.home() / ".cache" / "omnidex"
+
+
+def objects_root() -> Path:
+    """``$OMNIDEX_OBJECTS``, else ``~/.local/share/omnidex/objects`` (imported user objects)."""
+    env = os.environ.get(OBJECTS_ENV)
+    return Path(env) if env else Path.home() / ".local" / "share" / "omnidex" / "objects"
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename (never half-written)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise

@@ -1,0 +1,270 @@
+"""Signed distance + gradient for batches of points, in torch (CPU or CUDA), differentiable.
+
+Sign convention: **negative inside, positive outside** (trimesh's ``signed_distance`` is the opposite).
+
+A dense grid of exact signed distances covers the object's bounding box plus ``padding``; queries inside it are
+trilinear interpolations (8 gathers, any batch shape, autograd-friendly). Queries outside the grid fall back to
+exact closest-point queries on the CPU (``exact_outside=True``, the default) or to a cheap bound
+(grid value at the clamped point + distance to the grid box). Grids are cached on disk keyed by the mesh hash.
+
+Usage::
+
+    sdf = asset.sdf()                         # SDFGrid, cached; .to("cuda") for GPU
+    q = sdf(points)                           # points (..., 3) float tensor, metres, object frame
+    q.distance                                # (...,)   signed distance, metres
+    q.gradient                                # (..., 3) d distance / d point (~unit, outward)
+    d = sdf.distance(points)                  # (...,)   same distance, differentiable w.r.t. points
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+
+from .paths import atomic_write_bytes, cache_root
+
+if TYPE_CHECKING:  # pragma: no cover
+    import torch
+
+    from .asset import ObjectAsset
+
+__all__ = ["SDFQuery", "SDFGrid", "exact_signed_distance", "SDF_FORMAT_VERSION"]
+
+SDF_FORMAT_VERSION = 1
+MAX_NODES = 8_000_000  # at most 32 MB of float32 per grid
+
+
+class SDFQuery(NamedTuple):
+    distance: "torch.Tensor"  # (...,) signed distance, negative inside
+    gradient: "torch.Tensor"  # (..., 3) spatial gradient of the distance
+
+
+def exact_signed_distance(mesh: Any, points: np.ndarray) -> np.ndarray:
+    """Reference signed distance (negative inside) with trimesh: ``-trimesh.proximity.signed_distance``. Slow."""
+    import trimesh
+
+    return -trimesh.proximity.signed_distance(mesh, np.asarray(points, float))
+
+
+class SDFGrid:
+    """A dense signed-distance grid with trilinear interpolation.
+
+    ``values``: ``(nx, ny, nz)`` float32 signed distances at nodes ``origin + voxel * (i, j, k)``.
+    """
+
+    def __init__(self, values: "torch.Tensor", origin: "torch.Tensor", voxel: float, mesh: Any = None,
+                 mesh_hash: str | None = None):
+        import torch
+
+        self.values = torch.as_tensor(values, dtype=torch.float32)
+        self.origin = torch.as_tensor(origin, dtype=torch.float32, device=self.values.device)
+        self.voxel = float(voxel)
+        self.mesh = mesh  # trimesh.Trimesh for the exact fallback (None: bound only)
+        self.mesh_hash = mesh_hash
+        self._index = None
+        shape = torch.tensor(self.values.shape, dtype=torch.float32, device=self.values.device)
+        self._upper = shape - 1
+
+    # -- construction ----------------------------------------------------------------------------------------
+    @classmethod
+    def build(cls, mesh: Any, resolution: int = 96, padding: float = 0.02, max_voxel: float = 0.002,
+              mesh_hash: str | None = None) -> "SDFGrid":
+        """Signed distances at the nodes of a grid with voxel ``min(largest extent / resolution, max_voxel)``
+        (made coarser if the grid would exceed ``MAX_NODES`` nodes).
+
+        Nodes near the surface get exact distances (closest point on the triangles) and signs from ray-parity
+        inside tests (embree); nodes further out interpolate an exact grid 4x coarser.
+        """
+        from scipy.ndimage import map_coordinates
+
+        from .distance import TriangleIndex
+
+        lo, hi = np.asarray(mesh.bounds[0], float), np.asarray(mesh.bounds[1], float)
+        voxel = min(float((hi - lo).max()) / resolution, max_voxel)
+        origin = lo - padding
+        n = np.ceil((hi + padding - origin) / voxel).astype(int) + 1
+        while np.prod(n.astype(float)) > MAX_NODES:  # large objects: coarser voxels, bounded memory and time
+            voxel *= 1.1
+            n = np.ceil((hi + padding - origin) / voxel).astype(int) + 1
+        nodes = _grid_nodes(origin, voxel, n)
+        max_edge = 4 * voxel
+        index = TriangleIndex.build(mesh.vertices, mesh.faces, max_edge=max_edge)
+        # coarse exact grid (step 4) for the far field
+        nc = (n - 1 + 3) // 4 + 1
+        coarse_nodes = _grid_nodes(origin, 4 * voxel, nc)
+        _, dc = index.closest(coarse_nodes, k=4)
+        coarse = np.where(_contains(mesh, coarse_nodes), -dc, dc).reshape(tuple(nc))
+        # The coarse field interpolated at a fine node is within the coarse cell diagonal (4 voxel sqrt 3) of the
+        # true distance (distances are 1-Lipschitz). Nodes that could lie within 2 voxels of the surface get
+        # exact distances and inside tests; the rest keep the interpolated value, whose sign is then certain.
+        interp = map_coordinates(coarse, (np.indices(tuple(n)).reshape(3, -1) / 4.0), order=1, mode="nearest")
+        exact = np.abs(interp) < (2.0 + 4.0 * np.sqrt(3.0)) * voxel
+        values = interp.copy()
+        _, d_exact = index.closest(nodes[exact], k=4)
+        values[exact] = np.where(_contains(mesh, nodes[exact]), -d_exact, d_exact)
+        values = values.astype(np.float32).reshape(tuple(n))
+        import torch
+
+        grid = cls(torch.from_numpy(values), torch.from_numpy(origin.astype(np.float32)), voxel, mesh, mesh_hash)
+        grid._index = index
+        return grid
+
+    @classmethod
+    def for_asset(cls, asset: "ObjectAsset", resolution: int = 96, padding: float = 0.02,
+                  max_voxel: float = 0.002, cache: bool = True) -> "SDFGrid":
+        """Build (or load from ``<cache_root>/sdf/``) the grid of an object asset."""
+        path = cache_root() / "sdf" / (f"{asset.mesh_hash[:32]}-r{resolution}-p{padding:g}-m{max_voxel:g}"
+                                       f"-v{SDF_FORMAT_VERSION}.npz")
+        if cache and path.is_file():
+            try:
+                return cls.load(path, mesh=asset.mesh)
+            except Exception:  # corrupt entry: rebuild
+                pass
+        grid = cls.build(asset.mesh, resolution, padding, max_voxel, asset.mesh_hash)
+        if cache:
+            grid.save(path)
+        return grid
+
+    def save(self, path: str | Path) -> None:
+        buf = io.BytesIO()
+        np.savez(buf, values=self.values.cpu().numpy(), origin=self.origin.cpu().numpy(),
+                 voxel=np.float64(self.voxel), version=np.int64(SDF_FORMAT_VERSION))
+        atomic_write_bytes(Path(path), buf.getvalue())
+
+    @classmethod
+    def load(cls, path: str | Path, mesh: Any = None) -> "SDFGrid":
+        import torch
+
+        with np.load(path) as z:
+            if int(z["version"]) != SDF_FORMAT_VERSION:
+                raise ValueError(f"{path}: SDF format v{int(z['version'])}, expected v{SDF_FORMAT_VERSION}")
+            return cls(torch.from_numpy(z["values"]), torch.from_numpy(z["origin"]), float(z["voxel"]), mesh)
+
+    def to(self, device: Any) -> "SDFGrid":
+        import torch
+
+        device = torch.device(device)
+        if device == self.values.device:
+            return self
+        g = SDFGrid(self.values.to(device), self.origin.to(device), self.voxel, self.mesh, self.mesh_hash)
+        g._index = self._index
+        return g
+
+    # -- info ------------------------------------------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return tuple(self.values.shape)  # type: ignore[return-value]
+
+    @property
+    def device(self):
+        return self.values.device
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """``(2, 3)`` region covered by the grid nodes."""
+        o = self.origin.cpu().numpy().astype(float)
+        return np.stack([o, o + self.voxel * (np.array(self.shape) - 1)])
+
+    # -- queries ---------------------------------------------------------------------------------------------
+    def __call__(self, points: "torch.Tensor", exact_outside: bool = True) -> SDFQuery:
+        """Signed distance and its gradient at ``points`` ``(..., 3)`` (same device/dtype out)."""
+        import torch
+
+        pts = torch.as_tensor(points)
+        if pts.shape[-1] != 3:
+            raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
+        batch = pts.shape[:-1]
+        flat = pts.reshape(-1, 3)
+        d, g = self._trilinear(flat)
+        out = self._outside_mask(flat)
+        if out.any():
+            d, g = self._fill_outside(flat, out, d, g, exact_outside)
+        return SDFQuery(d.reshape(batch).to(pts.dtype), g.reshape(*batch, 3).to(pts.dtype))
+
+    def distance(self, points: "torch.Tensor", exact_outside: bool = True) -> "torch.Tensor":
+        """``(...,)`` signed distance; differentiable w.r.t. ``points``."""
+        return self(points, exact_outside).distance
+
+    def _outside_mask(self, flat: "torch.Tensor") -> "torch.Tensor":
+        import torch
+
+        g = (flat.detach().to(self.values.device, torch.float32) - self.origin) / self.voxel
+        return ((g < 0) | (g > self._upper)).any(-1)
+
+    def _trilinear(self, flat: "torch.Tensor") -> tuple["torch.Tensor", "torch.Tensor"]:
+        import torch
+
+        p = flat.to(self.values.device, torch.float32)
+        g = (p - self.origin) / self.voxel
+        g = torch.minimum(torch.clamp(g, min=0.0), self._upper - 1e-4)
+        i0 = torch.floor(g.detach()).long()
+        f = g - i0
+        nx, ny, nz = self.values.shape
+        v = self.values.reshape(-1)
+        base = (i0[:, 0] * ny + i0[:, 1]) * nz + i0[:, 2]
+        c = [v[base + (dx * ny + dy) * nz + dz] for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)]
+        c000, c001, c010, c011, c100, c101, c110, c111 = c
+        fx, fy, fz = f[:, 0], f[:, 1], f[:, 2]
+        c00 = c000 + (c100 - c000) * fx
+        c01 = c001 + (c101 - c001) * fx
+        c10 = c010 + (c110 - c010) * fx
+        c11 = c011 + (c111 - c011) * fx
+        c0 = c00 + (c10 - c00) * fy
+        c1 = c01 + (c11 - c01) * fy
+        d = c0 + (c1 - c0) * fz
+        with torch.no_grad():
+            gx = ((1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010)
+                  + (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011))
+            gy = (c10 - c00) * (1 - fz) + (c11 - c01) * fz
+            gz = c1 - c0
+            grad = torch.stack([gx, gy, gz], -1) / self.voxel
+        return d, grad
+
+    def _fill_outside(self, flat, out, d, g, exact: bool):
+        import torch
+
+        p = flat.to(self.values.device, torch.float32)
+        po = p[out]
+        if exact and self.mesh is not None:
+            if self._index is None:
+                from .distance import TriangleIndex
+
+                self._index = TriangleIndex.build(self.mesh.vertices, self.mesh.faces, max_edge=4 * self.voxel)
+            q, _ = self._index.closest(po.detach().cpu().numpy().astype(np.float64), k=4)
+            q = torch.from_numpy(q.astype(np.float32)).to(p.device)
+            delta = po - q
+        else:  # bound: distance to the grid box plus the grid value at the clamped point
+            lo = self.origin
+            hi = self.origin + self._upper * self.voxel
+            clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
+            dc, gc = self._trilinear(clamped)
+            delta = po - clamped
+            dist_box = delta.norm(dim=-1).clamp_min(1e-12)
+            d_out = dc.detach() + dist_box
+            g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
+            return _scatter(d, out, d_out), _scatter(g, out, g_out)
+        dist = delta.norm(dim=-1).clamp_min(1e-12)
+        g_out = (delta / dist[:, None]).detach()
+        return _scatter(d, out, dist), _scatter(g, out, g_out)
+
+
+def _scatter(base: "torch.Tensor", mask: "torch.Tensor", values: "torch.Tensor") -> "torch.Tensor":
+    """``base`` with ``base[mask] = values``, out of place (keeps autograd through both)."""
+    out = base.clone()
+    out[mask] = values.to(out.dtype)
+    return out
+
+
+def _grid_nodes(origin: np.ndarray, step: float, n: np.ndarray) -> np.ndarray:
+    axes = [origin[i] + step * np.arange(n[i]) for i in range(3)]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+
+
+def _contains(mesh: Any, points: np.ndarray, chunk: int = 500_000) -> np.ndarray:
+    out = np.empty(len(points), bool)
+    for s in range(0, len(points), chunk):
+        out[s:s + chunk] = mesh.contains(points[s:s + chunk])
+    return out
