@@ -15,6 +15,10 @@ import typer
 from .. import __version__
 from ._common import ErrorReportingGroup, State
 from . import config_cmd, dataset_cmd, plugins_cmd
+from . import objects_cmd
+from . import taxonomy_cmd
+from . import hands_cmd
+from . import validate_cmd
 
 app = typer.Typer(
     name="omnidex",
@@ -48,6 +52,10 @@ def root(
 plugins_cmd.attach(app)
 config_cmd.attach(app)
 dataset_cmd.attach(app)
+objects_cmd.attach(app)
+taxonomy_cmd.attach(app)
+hands_cmd.attach(app)
+validate_cmd.attach(app)
 
 _plugin_commands_added = False
 

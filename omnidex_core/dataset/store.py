@@ -144,7 +144,8 @@ class DatasetStore:
 
     def tables(self) -> list[str]:
         return sorted(p.name for p in self.root.iterdir()
-                      if p.is_dir() and _TABLE_RE.match(p.name) and not p.name.startswith((".", "_")))
+                      if p.is_dir() and _TABLE_RE.match(p.name) and not p.name.startswith((".", "_"))
+                      and p.name != "objects")
 
     def unit_path(self, table: str, key: str) -> Path:
         return self.table_dir(table) / _unit_file(key)
@@ -227,6 +228,18 @@ class DatasetStore:
         parts = [p.cast(pa.schema([schema.field(n) for n in p.column_names])) for p in parts]
         out = pa.concat_tables(parts, promote_options="permissive")
         return out.replace_schema_metadata(None)
+
+    def read_unit(self, table: str, key: str, columns: Sequence[str] | None = None) -> pa.Table:
+        """The rows of one completed unit."""
+        path = self.unit_path(table, key)
+        if not path.is_file():
+            raise DatasetError(f"{self.root}: table {table!r} has no unit {key!r}")
+        return pq.read_table(path, columns=columns).replace_schema_metadata(None)
+
+    @property
+    def objects_dir(self) -> Path:
+        """Where a job stores the objects its grasps refer to (one folder per object)."""
+        return self.root / "objects"
 
     def to_pandas(self, table: str, columns: Sequence[str] | None = None):
         return self.read(table, columns).to_pandas()

@@ -1,0 +1,58 @@
+"""``omnidex validate DIR``: physics validation of a dataset's grasps in one or more simulators."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from ._common import console, err_console, print_json
+
+
+def _print_summary(summary: dict) -> None:
+    for proto, data in summary.items():
+        table = Table(title=f"protocol {proto}")
+        for col in ("simulator", "validated", "success", "rate"):
+            table.add_column(col)
+        for sim, s in data["sims"].items():
+            rate = "" if s["rate"] is None else f"{100 * s['rate']:.1f} %"
+            table.add_row(sim, str(s["validated"]), str(s["success"]), rate)
+        console.print(table)
+        for p in data["agreement"]:
+            if p["n"] == 0:
+                continue
+            console.print(f"  {p['a']} vs {p['b']}: agreement {100 * p['agreement']:.1f} % "
+                          f"(kappa {p['kappa']:.2f}, n={p['n']}); {p['n_disagreements']} disagree"
+                          + (f": {', '.join(p['disagreements'])}" if p["disagreements"] else ""))
+
+
+def attach(app: typer.Typer) -> None:
+    @app.command("validate")
+    def validate(
+        path: Path = typer.Argument(..., help="Dataset directory."),
+        sim: list[str] = typer.Option(["mujoco"], "--sim", help="Simulator plugin (repeat for several)."),
+        protocol: list[str] = typer.Option(["fc"], "--protocol", help="fc | gravity6 (repeatable)."),
+        workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
+        json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
+    ):
+        """Validate every grasp not yet validated; write results into the dataset; compare simulators."""
+        from ..sim.validate import validate_dataset, validation_summary
+
+        with Progress(TextColumn("validating"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                      TimeRemainingColumn(), console=err_console, disable=json_, transient=False) as bar:
+            task = bar.add_task("validate", total=None)
+
+            def progress(done: int, total: int) -> None:
+                bar.update(task, completed=done, total=total)
+
+            run = validate_dataset(path, sim, protocol, workers=workers, progress=progress)
+        summary = validation_summary(path, sims=sim, protocols=protocol)
+        if json_:
+            print_json({"schema": 1, "dataset": str(path), "validated_grasps": run.validated_grasps,
+                        "skipped_units": run.skipped_units, "elapsed_s": run.elapsed_s, "protocols": summary})
+            return
+        console.print(f"validated {run.validated_grasps} grasps in {run.elapsed_s:.1f} s "
+                      f"({run.skipped_units} unit(s) already done)")
+        _print_summary(summary)

@@ -1,0 +1,221 @@
+"""Validate a dataset's grasps in one or more simulators, in parallel, resumably; compare the simulators.
+
+Work unit = one unit of the ``grasps`` table x one simulator x one protocol; its results are written as the same
+unit of table ``validation.<sim>.<protocol>``, so a re-run skips what is done and a crash loses only the units in
+flight. Workers are processes (spawned, one torch thread each); each builds its hand and object scenes once.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+from ..dataset.records import GRASPS_TABLE, GraspRecord, validation_table
+from ..dataset.store import DatasetStore
+from ..errors import DatasetError
+from .backend import SimScene
+from .protocols import PROTOCOLS, get_protocol
+from .types import direction_key
+
+__all__ = ["ValidationJob", "validate_unit", "validate_dataset", "validation_summary", "validation_schema",
+           "cohen_kappa", "dataset_object"]
+
+
+@dataclass(frozen=True)
+class ValidationJob:
+    dataset: str
+    unit: str
+    sim: str
+    protocol: str
+
+
+def validation_schema(protocol: str) -> pa.Schema:
+    f64, b, s = pa.float64(), pa.bool_(), pa.string()
+    fields = [("grasp_id", s), ("protocol", s), ("sim", s), ("success", b), ("prefilter_passed", b),
+              ("pen_pregrasp_hand_object_m", f64), ("pen_pregrasp_hand_hand_m", f64),
+              ("pen_grasp_hand_object_m", f64), ("pen_grasp_hand_hand_m", f64),
+              ("hand_bodies_in_contact", pa.int64()), ("note", s)]
+    for name in PROTOCOLS[protocol].direction_names:
+        k = direction_key(name)
+        fields += [(f"{k}_passed", b), (f"{k}_translation_m", f64), (f"{k}_rotation_deg", f64)]
+    return pa.schema(fields)
+
+
+def dataset_object(store: DatasetStore, name: str):
+    """An object of the dataset: its stored copy beside the grasps, else the registered object sources."""
+    from ..objects.source import find_object
+    from ..objects.store import load_object
+
+    folder = store.objects_dir / name
+    if folder.is_dir():
+        return load_object(folder)
+    return find_object(name)
+
+
+_HANDS: dict[str, Any] = {}
+
+
+def _hand(name: str):
+    if name not in _HANDS:
+        from ..plugins import registry
+
+        _HANDS[name] = registry().create("hands", name)
+    return _HANDS[name]
+
+
+def validate_unit(job: ValidationJob) -> list[dict[str, Any]]:
+    """Run one work unit; returns the result rows (in the unit's grasp order)."""
+    from ..plugins import registry
+
+    store = DatasetStore.open(job.dataset)
+    protocol = get_protocol(job.protocol)
+    records = [GraspRecord.from_row(r) for r in store.read_unit(GRASPS_TABLE, job.unit).to_pylist()]
+    rows: list[dict[str, Any]] = []
+    scenes: dict[tuple[str, str, float], tuple[Any, SimScene]] = {}
+    try:
+        for rec in records:
+            key = (rec.hand, rec.object, rec.object_scale)
+            if key not in scenes:
+                asset = dataset_object(store, rec.object)
+                if rec.object_scale != 1.0:
+                    asset = asset.scaled(rec.object_scale)
+                scene = SimScene(_hand(rec.hand), rec.object, asset.convex_pieces(), protocol.physics)
+                backend = registry().create("sims", job.sim)
+                backend.load(scene)
+                scenes[key] = (backend, scene)
+            backend, scene = scenes[key]
+            result = protocol.run(backend, scene, rec.states())
+            rows.append({"grasp_id": rec.grasp_id, **result.to_row(list(protocol.direction_names))})
+    finally:
+        for backend, _ in scenes.values():
+            backend.close()
+    return rows
+
+
+def _init_worker() -> None:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+@dataclass
+class ValidationRun:
+    validated_units: int = 0
+    validated_grasps: int = 0
+    skipped_units: int = 0
+    elapsed_s: float = 0.0
+    per_sim_s: dict[str, float] = field(default_factory=dict)
+
+
+def validate_dataset(path: str | os.PathLike[str], sims: Sequence[str], protocols: Sequence[str] = ("fc",),
+                     workers: int = 1, progress: Callable[[int, int], None] | None = None) -> ValidationRun:
+    """Validate every grasp not yet validated for each (sim, protocol); ``progress(done, total)`` in grasps."""
+    from ..plugins import registry
+
+    store = DatasetStore.open(path)
+    for p in protocols:
+        get_protocol(p)  # unknown names fail before any work
+    for s in sims:
+        entry = registry().get("sims", s)
+        if not entry.available:
+            raise DatasetError(f"simulator {s!r} is unavailable: {entry.reason}")
+    units = sorted(store.completed_units(GRASPS_TABLE))
+    if not units:
+        raise DatasetError(f"{path}: no grasps to validate (table {GRASPS_TABLE!r} is empty)")
+    counts = {u: store.read_unit(GRASPS_TABLE, u, columns=["grasp_id"]).num_rows for u in units}
+    jobs: list[ValidationJob] = []
+    run = ValidationRun()
+    for sim in sims:
+        for proto in protocols:
+            table = validation_table(sim, proto)
+            store.set_plan(table, units)
+            done = store.completed_units(table)
+            for u in units:
+                if u in done:
+                    run.skipped_units += 1
+                else:
+                    jobs.append(ValidationJob(str(store.root), u, sim, proto))
+    total = sum(counts[j.unit] for j in jobs)
+    finished = 0
+    t0 = time.perf_counter()
+
+    def _write(job: ValidationJob, rows: list[dict[str, Any]]) -> None:
+        nonlocal finished
+        store.write_unit(validation_table(job.sim, job.protocol), job.unit, rows,
+                         schema=validation_schema(job.protocol))
+        finished += len(rows)
+        run.validated_units += 1
+        run.validated_grasps += len(rows)
+        if progress:
+            progress(finished, total)
+
+    if progress:
+        progress(0, total)
+    if workers <= 1:
+        for job in jobs:
+            t = time.perf_counter()
+            _write(job, validate_unit(job))
+            run.per_sim_s[job.sim] = run.per_sim_s.get(job.sim, 0.0) + time.perf_counter() - t
+    else:
+        import multiprocessing as mp
+
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                 initializer=_init_worker) as pool:
+            futures = {pool.submit(validate_unit, job): job for job in jobs}
+            for fut in as_completed(futures):
+                _write(futures[fut], fut.result())
+    run.elapsed_s = time.perf_counter() - t0
+    return run
+
+
+def cohen_kappa(a: np.ndarray, b: np.ndarray) -> float:
+    """Cohen's kappa of two boolean verdict vectors (1.0 when they agree and neither varies)."""
+    a, b = np.asarray(a, bool), np.asarray(b, bool)
+    po = float(np.mean(a == b))
+    pa_, pb = float(a.mean()), float(b.mean())
+    pe = pa_ * pb + (1 - pa_) * (1 - pb)
+    if pe >= 1.0:
+        return 1.0 if po == 1.0 else 0.0
+    return (po - pe) / (1 - pe)
+
+
+def validation_summary(path: str | os.PathLike[str], sims: Iterable[str] | None = None,
+                       protocols: Iterable[str] | None = None, max_examples: int = 5) -> dict[str, Any]:
+    """Success rate per simulator and pairwise agreement (percent, Cohen's kappa, example disagreements)."""
+    store = DatasetStore.open(path)
+    found: dict[str, dict[str, dict[str, bool]]] = {}
+    for table in store.tables():
+        parts = table.split(".")
+        if len(parts) != 3 or parts[0] != "validation":
+            continue
+        _, sim, proto = parts
+        if (sims is not None and sim not in sims) or (protocols is not None and proto not in protocols):
+            continue
+        t = store.read(table, columns=["grasp_id", "success"]).to_pydict()
+        found.setdefault(proto, {})[sim] = dict(zip(t["grasp_id"], t["success"]))
+    out: dict[str, Any] = {}
+    for proto, by_sim in sorted(found.items()):
+        sims_out = {s: {"validated": len(v), "success": int(sum(v.values())),
+                        "rate": (sum(v.values()) / len(v)) if v else None} for s, v in sorted(by_sim.items())}
+        pairs = []
+        names = sorted(by_sim)
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                common = sorted(set(by_sim[a]) & set(by_sim[b]))
+                va = np.array([by_sim[a][g] for g in common], bool)
+                vb = np.array([by_sim[b][g] for g in common], bool)
+                differ = [g for g, x, y in zip(common, va, vb) if x != y]
+                pairs.append({"a": a, "b": b, "n": len(common),
+                              "agreement": float(np.mean(va == vb)) if common else None,
+                              "kappa": cohen_kappa(va, vb) if common else None,
+                              "disagreements": differ[:max_examples], "n_disagreements": len(differ)})
+        out[proto] = {"sims": sims_out, "agreement": pairs}
+    return out

@@ -1,0 +1,82 @@
+"""``omnidex validate`` on a small dataset: results land in the dataset, re-runs resume, summaries compare sims."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from sim_scenes import cylinder
+from typer.testing import CliRunner
+
+from omnidex_core.cli.main import app
+from omnidex_core.dataset import GRASPS_TABLE, DatasetStore, GraspRecord, grasp_schema, validation_table
+from omnidex_core.objects import ObjectAsset, PartInfo
+from omnidex_core.objects.store import save_object
+from omnidex_core.sim import GraspStates, HandPose
+from omnidex_core.sim.validate import cohen_kappa
+
+pytest.importorskip("mujoco")
+runner = CliRunner()
+
+
+def _record(unit: str, i: int, states: GraspStates) -> dict:
+    return GraspRecord(grasp_id=f"{unit}/{i}", unit=unit, hand="leap", object="test_cylinder",
+                       pregrasp_qpos=states.pregrasp.as_qpos().tolist(), grasp_qpos=states.grasp.as_qpos().tolist(),
+                       squeeze_qpos=states.squeeze.as_qpos().tolist()).to_row()
+
+
+@pytest.fixture
+def dataset(tmp_path, leap, power_grasp):
+    store = DatasetStore.create(tmp_path / "ds", seed=0)
+    mesh = cylinder()
+    save_object(ObjectAsset(name="test_cylinder", category="cylinder", vertices=mesh.vertices, faces=mesh.faces,
+                            face_labels=np.zeros(len(mesh.faces), int),
+                            parts=(PartInfo(name="body", affordance="WrapGrasp"),), mass=0.1),
+                store.objects_dir / "test_cylinder")
+    open_q = leap.pose("open").numpy()
+    opened = GraspStates(*(HandPose(s.wrist_pos, s.wrist_quat, open_q) for s in
+                           (power_grasp.pregrasp, power_grasp.grasp, power_grasp.squeeze)))
+    store.write_unit(GRASPS_TABLE, "u0", [_record("u0", 0, power_grasp), _record("u0", 1, opened)],
+                     schema=grasp_schema())
+    store.write_unit(GRASPS_TABLE, "u1", [_record("u1", 0, power_grasp)], schema=grasp_schema())
+    return store
+
+
+def test_validate_writes_results_and_resumes(dataset):
+    result = runner.invoke(app, ["validate", str(dataset.root), "--sim", "mujoco", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["validated_grasps"] == 3
+    fc = data["protocols"]["fc"]["sims"]["mujoco"]
+    assert (fc["validated"], fc["success"]) == (3, 2)
+    table = dataset.read(validation_table("mujoco", "fc")).to_pydict()
+    verdict = dict(zip(table["grasp_id"], table["success"]))
+    assert verdict == {"u0/0": True, "u0/1": False, "u1/0": True}
+    again = json.loads(runner.invoke(app, ["validate", str(dataset.root), "--json"]).stdout)
+    assert again["validated_grasps"] == 0 and again["skipped_units"] == 2
+    info = dataset.info()["tables"][validation_table("mujoco", "fc")]
+    assert info["complete"] is True and info["rows"] == 3
+
+
+def test_validate_in_worker_processes(dataset):
+    result = runner.invoke(app, ["validate", str(dataset.root), "--workers", "2", "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["validated_grasps"] == 3
+
+
+def test_validate_errors_are_one_line(tmp_path, dataset):
+    bad = runner.invoke(app, ["validate", str(dataset.root), "--protocol", "wobble"])
+    assert bad.exit_code == 2 and "unknown validation protocol 'wobble'; available: fc, gravity6" in bad.stderr
+    nosim = runner.invoke(app, ["validate", str(dataset.root), "--sim", "gazebo"])
+    assert nosim.exit_code == 2 and "unknown simulator 'gazebo'" in nosim.stderr
+    empty = DatasetStore.create(tmp_path / "empty")
+    assert "no grasps to validate" in runner.invoke(app, ["validate", str(empty.root)]).stderr
+
+
+def test_cohen_kappa_known_values():
+    a = np.array([1, 1, 0, 0, 1, 0], bool)
+    assert cohen_kappa(a, a) == 1.0
+    assert cohen_kappa(a, ~a) == -1.0
+    b = np.array([1, 0, 0, 0, 1, 0], bool)  # po = 5/6, pe = 0.5*(1/3)+0.5*(2/3) = 0.5 -> kappa = 2/3
+    assert abs(cohen_kappa(a, b) - 2 / 3) < 1e-12
