@@ -19,6 +19,8 @@ from . import objects_cmd
 from . import taxonomy_cmd
 from . import hands_cmd
 from . import validate_cmd
+from . import datagen_cmd
+from . import export_cmd
 
 app = typer.Typer(
     name="omnidex",
@@ -56,6 +58,8 @@ objects_cmd.attach(app)
 taxonomy_cmd.attach(app)
 hands_cmd.attach(app)
 validate_cmd.attach(app)
+datagen_cmd.attach(app)
+export_cmd.attach(app)
 
 _plugin_commands_added = False
 

@@ -24,7 +24,7 @@ from .backend import SimScene
 from .protocols import PROTOCOLS, get_protocol
 from .types import direction_key
 
-__all__ = ["ValidationJob", "validate_unit", "validate_dataset", "validation_summary", "validation_schema",
+__all__ = ["ValidationJob", "validate_unit", "validate_records", "validate_dataset", "validation_summary", "validation_schema",
            "cohen_kappa", "dataset_object"]
 
 
@@ -72,22 +72,28 @@ def _hand(name: str):
 
 def validate_unit(job: ValidationJob) -> list[dict[str, Any]]:
     """Run one work unit; returns the result rows (in the unit's grasp order)."""
+    store = DatasetStore.open(job.dataset)
+    records = [GraspRecord.from_row(r) for r in store.read_unit(GRASPS_TABLE, job.unit).to_pylist()]
+    return validate_records(records, job.sim, job.protocol, lambda name: dataset_object(store, name))
+
+
+def validate_records(records: Sequence[GraspRecord], sim: str, protocol_name: str,
+                     load_object: Callable[[str], Any]) -> list[dict[str, Any]]:
+    """Validate grasp records in simulator ``sim`` under a protocol; one scene per (hand, object, scale)."""
     from ..plugins import registry
 
-    store = DatasetStore.open(job.dataset)
-    protocol = get_protocol(job.protocol)
-    records = [GraspRecord.from_row(r) for r in store.read_unit(GRASPS_TABLE, job.unit).to_pylist()]
+    protocol = get_protocol(protocol_name)
     rows: list[dict[str, Any]] = []
     scenes: dict[tuple[str, str, float], tuple[Any, SimScene]] = {}
     try:
         for rec in records:
             key = (rec.hand, rec.object, rec.object_scale)
             if key not in scenes:
-                asset = dataset_object(store, rec.object)
+                asset = load_object(rec.object)
                 if rec.object_scale != 1.0:
                     asset = asset.scaled(rec.object_scale)
                 scene = SimScene(_hand(rec.hand), rec.object, asset.convex_pieces(), protocol.physics)
-                backend = registry().create("sims", job.sim)
+                backend = registry().create("sims", sim)
                 backend.load(scene)
                 scenes[key] = (backend, scene)
             backend, scene = scenes[key]

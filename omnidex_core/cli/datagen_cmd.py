@@ -1,0 +1,167 @@
+"""``omnidex generate``, ``omnidex metrics``, ``omnidex ablate``: grasp dataset generation and its evaluation."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from ..errors import OmniDexError
+from ._common import console, err_console, print_json, state
+
+
+class GenerateError(OmniDexError):
+    """Bad arguments to generate / ablate."""
+
+
+def resolve_objects(spec: str) -> list[str]:
+    from ..plugins import registry
+
+    if spec.strip().lower() == "all":
+        return registry().create("objects", "builtin").names()
+    names = [s.strip() for s in spec.split(",") if s.strip()]
+    if not names:
+        raise GenerateError("--objects needs a comma-separated list of object names, or 'all'")
+    return names
+
+
+def resolve_types(spec: str, hand_name: str) -> list[int]:
+    """Feix ids for ``spec`` ("all" = every type the hand can do); an explicitly named infeasible type is an error."""
+    from ..taxonomy import assess_types, hand_finger_names, load_taxonomy
+
+    kb = load_taxonomy()
+    fingers = hand_finger_names(hand_name).fingers
+    verdicts = {v.grasp_type.id: v for v in assess_types(fingers, hand_name)}
+    if spec.strip().lower() == "all":
+        return [i for i, v in verdicts.items() if v.feasible]
+    out = []
+    for t in kb.resolve(spec):
+        v = verdicts[t.id]
+        if not v.feasible:
+            raise GenerateError(f"--types: grasp type {t.id} ({t.name}) is not feasible for hand {hand_name!r}: "
+                                f"{v.reason}")
+        out.append(t.id)
+    return out
+
+
+def _progress_bar(label: str, disable: bool):
+    return Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn(),
+                    console=err_console, disable=disable)
+
+
+def _run(out: Path, cfg, executor: str, workers: int, ray_address: Optional[str], quiet: bool, label: str):
+    from ..datagen.pipeline import run_generate
+
+    with _progress_bar(label, quiet) as bar:
+        task = bar.add_task(label, total=None)
+        return run_generate(out, cfg, executor=executor, workers=workers, ray_address=ray_address,
+                            progress=lambda d, t: bar.update(task, completed=d, total=t))
+
+
+def _metrics(path: Path) -> dict:
+    from ..datagen.metrics import metrics_for_dataset
+
+    return metrics_for_dataset(path)
+
+
+def attach(app: typer.Typer) -> None:
+    @app.command("generate")
+    def generate(
+        ctx: typer.Context,
+        out: Path = typer.Option(..., "--out", "-o", help="Dataset directory (created, or resumed)."),
+        hand: Optional[str] = typer.Option(None, "--hand", help="Hand plugin (default: the config's)."),
+        objects: str = typer.Option("all", "--objects", help="Comma-separated object names, or 'all' (builtin)."),
+        types: str = typer.Option("all", "--types", help="'all' feasible types, or Feix ids/names: 1,9,tripod."),
+        per_type: int = typer.Option(8, "--per-type", min=1, help="Grasps per (object, grasp type)."),
+        batch: int = typer.Option(8, "--batch", min=1, help="Grasps per work unit."),
+        method: str = typer.Option("omnidex", "--method", help="omnidex | dexgraspnet | dexgraspnet+tax_dfc | "
+                                                               "dexgraspnet+ac"),
+        sim: Optional[str] = typer.Option(None, "--sim", help="Validator (default: the config's; 'none' = skip)."),
+        protocol: str = typer.Option("fc", "--protocol", help="fc | gravity6"),
+        executor: str = typer.Option("local", "--executor", help="local (process pool) | ray"),
+        ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Ray cluster (default: local Ray)."),
+        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
+        seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
+        json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
+    ):
+        """Generate a grasp dataset (resumable: re-running skips finished units)."""
+        from ..datagen.pipeline import METHODS, GenerateConfig
+
+        st = state(ctx)
+        stack = st.config()
+        hand = hand or stack.hand
+        st.registry.get("hands", hand)
+        if method not in METHODS:
+            raise GenerateError(f"--method {method!r} is unknown; choose from {', '.join(METHODS)}")
+        if executor not in ("local", "ray"):
+            raise GenerateError(f"--executor {executor!r} is unknown; choose local or ray")
+        sim = stack.sim if sim is None else (None if sim.lower() == "none" else sim)
+        if sim is not None:
+            st.registry.get("sims", sim)
+        cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
+                             per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
+                             method=method, sim=sim, protocol=protocol)
+        run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
+        summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done,
+                   "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
+                   "validated": run.validated, "elapsed_s": run.elapsed_s,
+                   "grasps_per_s": run.grasps / run.elapsed_s if run.elapsed_s > 0 else None,
+                   "stage_seconds": run.seconds,
+                   "infeasible": [{"object": o, "feix_id": t, "reason": r} for o, t, r in run.infeasible or []]}
+        if json_:
+            print_json(summary)
+            return
+        console.print(f"{run.grasps} grasps in {run.units_done} units ({run.units_skipped_existing} already done) "
+                      f"in {run.elapsed_s:.1f} s -> {out}")
+        if run.infeasible:
+            console.print(f"[dim]{len(run.infeasible)} (object, type) pairs skipped as infeasible[/]")
+
+    @app.command("metrics")
+    def metrics(path: Path = typer.Argument(..., help="Dataset directory."),
+                json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
+        """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
+        from ..datagen.metrics import format_table
+
+        data = _metrics(path)
+        if json_:
+            print_json({"schema": 1, "dataset": str(path), "metrics": data})
+            return
+        console.print(format_table({path.name: data}))
+
+    @app.command("ablate")
+    def ablate(
+        ctx: typer.Context,
+        out: Path = typer.Option(..., "--out", "-o", help="Directory; one dataset per method under it."),
+        hand: Optional[str] = typer.Option(None, "--hand"),
+        objects: str = typer.Option("all", "--objects"),
+        types: str = typer.Option("all", "--types"),
+        per_type: int = typer.Option(4, "--per-type", min=1),
+        batch: int = typer.Option(8, "--batch", min=1),
+        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1),
+        seed: Optional[int] = typer.Option(None, "--seed"),
+        json_: bool = typer.Option(False, "--json"),
+    ):
+        """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, budget, seed."""
+        from ..datagen.metrics import format_table
+        from ..datagen.pipeline import METHODS, GenerateConfig
+
+        st = state(ctx)
+        stack = st.config()
+        hand = hand or stack.hand
+        st.registry.get("hands", hand)
+        base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
+                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim)
+        rows = {}
+        for method in METHODS:
+            cfg = GenerateConfig(method=method, **base)
+            _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method)
+            rows[method] = _metrics(out / method.replace("+", "_"))
+        if json_:
+            print_json({"schema": 1, "out": str(out), "rows": rows})
+            return
+        console.print(format_table(rows))
+        (out / "ablation.json").write_text(json.dumps(rows, indent=2, default=str))
