@@ -5,8 +5,8 @@ From the authored URDF + annotation this writes, into ``<cache>/hands/<name>-<ha
 - ``hand.xml``: MJCF for MuJoCo: the URDF compiled by MuJoCo (fixed-joint bodies kept), then edited with
   ``mujoco.MjSpec``: joint ranges (annotation overrides), damping/armature/frictionloss, one position actuator
   per actuated joint in annotation order (``kp``/``kv`` from the annotation, ``forcerange`` from URDF effort),
-  joint equality constraints for couplings, a site per fingertip (``<finger>_tip``), geom friction, contact
-  excludes, and a keyframe per canonical pose. The base link is welded to the world; add a free joint or a
+  joint equality constraints for couplings, the URDF's visuals as non-colliding group-1 geoms, a site per
+  fingertip (``<finger>_tip``), geom friction, contact excludes, and a keyframe per canonical pose. The base link is welded to the world; add a free joint or a
   mocap weld in the simulation stage.
 - ``hand_collision.urdf``: the URDF without ``<visual>`` (SAPIEN), mesh paths made absolute.
 - ``manifest.json``: what was generated from what.
@@ -29,7 +29,7 @@ from .description import HandDescription, load_description
 __all__ = ["HandAssets", "generate_assets", "cache_root", "CACHE_ENV"]
 
 CACHE_ENV = "OMNIDEX_CACHE"
-_FORMAT = 2  # bump when the generated files change
+_FORMAT = 3  # bump when the generated files change
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,32 @@ def _collision_urdf(desc: HandDescription) -> str:
     return etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="utf-8").decode()
 
 
+def _add_visuals(spec, desc: HandDescription) -> None:
+    """The URDF's <visual> shapes as non-colliding, massless geoms in group 1 (MuJoCo's URDF import discards
+    them here so that they cannot collide)."""
+    import mujoco
+    import numpy as np
+
+    types = {"box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+             "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "mesh": mujoco.mjtGeom.mjGEOM_MESH}
+    for link in desc.urdf.links.values():
+        for i, g in enumerate(link.visuals):
+            quat = np.zeros(4)
+            mujoco.mju_mat2Quat(quat, np.ascontiguousarray(g.T_link_geom[:3, :3]).reshape(-1))
+            geom = spec.body(link.name).add_geom(
+                name=f"{link.name}_vis{i}", type=types[g.kind], pos=g.T_link_geom[:3, 3].tolist(), quat=quat.tolist(),
+                contype=0, conaffinity=0, group=1, density=0)
+            if g.kind == "mesh":
+                mesh = spec.add_mesh(name=f"{link.name}_vis{i}", file=g.mesh, scale=list(g.params))
+                geom.meshname = mesh.name
+            elif g.kind == "box":
+                geom.size = [v / 2 for v in g.params]
+            elif g.kind == "sphere":
+                geom.size = [g.params[0], 0, 0]
+            else:
+                geom.size = [g.params[0], g.params[1] / 2, 0]
+
+
 def _mjcf(desc: HandDescription, collision_urdf: str) -> str:
     from lxml import etree
 
@@ -95,6 +121,7 @@ def _mjcf(desc: HandDescription, collision_urdf: str) -> str:
     spec = mujoco.MjSpec.from_string(etree.tostring(root).decode())
     spec.modelname = ann.name
     spec.compiler.balanceinertia = True  # kept in the written MJCF (the URDF's <mujoco> block is not)
+    spec.compiler.discardvisual = False  # URDF visuals were skipped at import; keep the ones added below
     for eq in list(spec.equalities):  # MuJoCo turns URDF <mimic> into equalities; the annotation's couplings rule
         spec.delete(eq)
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
@@ -133,6 +160,7 @@ def _mjcf(desc: HandDescription, collision_urdf: str) -> str:
         data = [0.0] * int(getattr(mujoco, "mjNEQDATA", 11))  # polynomial: joint = d0 + d1 * driver
         data[0], data[1] = c.offset, c.multiplier
         spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=c.joint, name2=c.driver, data=data)
+    _add_visuals(spec, desc)
     for fname, f in ann.fingers.items():
         spec.body(f.links[-1]).add_site(name=f"{fname}_tip", pos=list(f.tip_point), size=[0.003, 0, 0])
     model = spec.compile()

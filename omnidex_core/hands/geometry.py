@@ -1,7 +1,9 @@
 """Collision primitives of a link: exact surface sampling, signed distance (numpy and torch), covering spheres.
 
-Boxes, cylinders and spheres are sampled analytically (points exactly on the surface, exact outward normals);
-meshes through trimesh. Sampling is deterministic for a given seed. Signed distance is negative inside.
+Boxes, cylinders and spheres are sampled analytically (points exactly on the surface, exact outward normals).
+A collision mesh stands for its **convex hull**, as in the simulators (MuJoCo, PyBullet and SAPIEN all collide
+with the hull of a mesh): it is sampled on the hull and its signed distance is the hull's. Sampling is
+deterministic for a given seed. Signed distance is negative inside.
 """
 
 from __future__ import annotations
@@ -10,14 +12,34 @@ import math
 
 import numpy as np
 
+from functools import lru_cache
+
 from .urdf import Geom
 
 __all__ = ["sample_surface", "signed_distance_np", "covering_spheres", "geom_trimesh", "primitive_table",
-           "signed_distance_torch"]
+           "hull_table", "signed_distance_torch", "hull_distance_torch"]
+
+
+@lru_cache(maxsize=256)
+def _hull(mesh_path: str, scale: tuple[float, ...]):
+    """Convex hull of a mesh file (scaled), in the mesh's own frame."""
+    import trimesh
+
+    m = trimesh.load(mesh_path, force="mesh")
+    m.apply_scale(scale)
+    return m.convex_hull
+
+
+def _hull_planes(g: Geom) -> np.ndarray:
+    """(F, 4) outward unit normals n and offsets d of the hull faces, in the mesh frame: inside iff n.x - d <= 0."""
+    h = _hull(g.mesh, tuple(g.params))
+    n = np.asarray(h.face_normals, dtype=float)
+    d = np.einsum("fi,fi->f", n, np.asarray(h.vertices)[h.faces[:, 0]])
+    return np.concatenate([n, d[:, None]], 1)
 
 
 def geom_trimesh(g: Geom):
-    """The geometry as a trimesh in the link frame."""
+    """The geometry as a trimesh in the link frame (a mesh as its convex hull)."""
     import trimesh
 
     if g.kind == "box":
@@ -27,8 +49,7 @@ def geom_trimesh(g: Geom):
     elif g.kind == "sphere":
         m = trimesh.creation.icosphere(subdivisions=3, radius=g.params[0])
     else:
-        m = trimesh.load(g.mesh, force="mesh")
-        m.apply_scale(g.params)
+        m = _hull(g.mesh, tuple(g.params)).copy()
     m.apply_transform(g.T_link_geom)
     return m
 
@@ -42,7 +63,7 @@ def _area(g: Geom) -> float:
         return 2 * math.pi * r * h + 2 * math.pi * r * r
     if g.kind == "sphere":
         return 4 * math.pi * g.params[0] ** 2
-    return float(geom_trimesh(g).area)
+    return float(_hull(g.mesh, tuple(g.params)).area)
 
 
 def _sample_one(g: Geom, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
@@ -78,10 +99,9 @@ def _sample_one(g: Geom, n: int, rng: np.random.Generator) -> tuple[np.ndarray, 
     else:
         import trimesh
 
-        mesh = trimesh.load(g.mesh, force="mesh")
-        mesh.apply_scale(g.params)
-        p, fi = trimesh.sample.sample_surface(mesh, n, seed=int(rng.integers(2**31)))
-        nrm = mesh.face_normals[fi]
+        hull = _hull(g.mesh, tuple(g.params))
+        p, fi = trimesh.sample.sample_surface(hull, n, seed=int(rng.integers(2**31)))
+        nrm = hull.face_normals[fi]
     R, t = g.T_link_geom[:3, :3], g.T_link_geom[:3, 3]
     return p @ R.T + t, nrm @ R.T
 
@@ -104,11 +124,15 @@ def signed_distance_np(geoms: tuple[Geom, ...] | list[Geom], points: np.ndarray)
             d = np.stack([np.linalg.norm(q[:, :2], axis=1) - g.params[0], np.abs(q[:, 2]) - g.params[1] / 2], 1)
             s = np.linalg.norm(np.maximum(d, 0), axis=1) + np.minimum(d.max(axis=1), 0)
         else:
-            import trimesh
+            planes = _hull_planes(g)
+            inside = (q @ planes[:, :3].T - planes[:, 3]).max(axis=1)  # exact when <= 0
+            s = inside.copy()
+            out = inside > 0
+            if out.any():
+                import trimesh
 
-            mesh = trimesh.load(g.mesh, force="mesh")
-            mesh.apply_scale(g.params)
-            s = -trimesh.proximity.signed_distance(mesh, q)  # trimesh: positive inside
+                _, dist, _ = trimesh.proximity.closest_point(_hull(g.mesh, tuple(g.params)), q[out])
+                s[out] = dist
         best = np.minimum(best, s)
     return best
 
@@ -175,6 +199,24 @@ def covering_spheres(geoms: tuple[Geom, ...] | list[Geom]) -> list[tuple[np.ndar
     return out
 
 
+def hull_table(geoms_per_link: list[tuple[Geom, ...]]):
+    """Pack mesh hulls for the torch SDF: (link index (H,), T_link_geom inverse (H,4,4), planes (H,Fmax,4)).
+    Short plane lists are padded with planes that never win the max (n = 0, d = 1e3)."""
+    li, Tinv, planes = [], [], []
+    for i, gs in enumerate(geoms_per_link):
+        for g in gs:
+            if g.kind == "mesh":
+                li.append(i)
+                Tinv.append(np.linalg.inv(g.T_link_geom))
+                planes.append(_hull_planes(g))
+    fmax = max((len(p) for p in planes), default=1)
+    padded = np.zeros((len(planes), fmax, 4))
+    padded[..., 3] = 1e3
+    for k, p in enumerate(planes):
+        padded[k, :len(p)] = p
+    return np.asarray(li, dtype=np.int64), np.asarray(Tinv).reshape(-1, 4, 4), padded
+
+
 def primitive_table(geoms_per_link: list[tuple[Geom, ...]]):
     """Pack primitives for the torch SDF: (link index (G,), T_link_geom inverse (G,4,4), kind (G,), params (G,3))."""
     li, Tinv, kind, params = [], [], [], []
@@ -216,3 +258,13 @@ def signed_distance_torch(points, T_world_geom_inv, kind, params):
     cyl = torch.sqrt((dc.clamp(min=0) ** 2).sum(-1) + eps) + dc.amax(-1).clamp(max=0)
     k = kind[None, None]
     return torch.where(k == 0, box, torch.where(k == 1, sph, cyl))
+
+
+def hull_distance_torch(points, T_world_hull_inv, planes):
+    """Distance-like value of world points (B, N, 3) to convex hulls: (B, N, H) = max over faces of n.x - d in
+    each hull's frame. Exact (negative) inside; outside it is a lower bound of the distance (exact off the faces,
+    smaller near edges and corners)."""
+    import torch
+
+    q = torch.einsum("bhij,bnj->bnhi", T_world_hull_inv[..., :3, :3], points) + T_world_hull_inv[:, None, :, :3, 3]
+    return (torch.einsum("bnhi,hfi->bnhf", q, planes[..., :3]) - planes[None, None, ..., 3]).amax(-1)

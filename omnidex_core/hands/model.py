@@ -23,7 +23,8 @@ import torch
 from .annotation import REGION_KINDS, HandAnnotation
 from .description import HandDescription, load_description
 from .errors import HandShapeError
-from .geometry import covering_spheres, primitive_table, sample_surface, signed_distance_torch
+from .geometry import (covering_spheres, hull_distance_torch, hull_table, primitive_table, sample_surface,
+                       signed_distance_torch)
 from .rotation import as_rotation_matrix
 
 __all__ = ["HandModel", "HandState", "HandMeta", "ContactRegion", "load_hand"]
@@ -106,6 +107,16 @@ def _block_points(link_idx: np.ndarray, pts: np.ndarray, homogeneous: float, n_l
         M[4 * link_idx + k, cols] = pts[:, k]
     M[4 * link_idx + 3, cols] = homogeneous
     return M
+
+
+def _rigid_inverse(T: torch.Tensor) -> torch.Tensor:
+    """Inverse of rigid transforms (..., 4, 4)."""
+    Rinv = T[..., :3, :3].transpose(-1, -2)
+    out = torch.zeros_like(T)
+    out[..., :3, :3] = Rinv
+    out[..., :3, 3] = -(Rinv @ T[..., :3, 3:])[..., 0]
+    out[..., 3, 3] = 1
+    return out
 
 
 def _apply_blocks(T: torch.Tensor, M: torch.Tensor) -> torch.Tensor:
@@ -214,7 +225,9 @@ class HandModel:
                     pairs.append((i, j))
 
         # Collision primitives for the signed distance.
-        prim_link, prim_Tinv, prim_kind, prim_params = primitive_table([urdf.links[ln].collisions for ln in link_names])
+        per_link = [urdf.links[ln].collisions for ln in link_names]
+        prim_link, prim_Tinv, prim_kind, prim_params = primitive_table(per_link)
+        hull_link, hull_Tinv, hull_planes = hull_table(per_link)
 
         self.meta = HandMeta(
             name=ann.name, description=ann.description, joint_names=dof, full_joint_names=full,
@@ -232,14 +245,14 @@ class HandModel:
             tip_points=np.array([ann.fingers[f].tip_point for f in fingers]),
             palm_center=np.array(ann.palm.center), palm_normal=np.array(ann.palm.normal),
             palm_approach=np.array(ann.palm.approach),
-            prim_Tinv=prim_Tinv, prim_params=prim_params,
+            prim_Tinv=prim_Tinv, prim_params=prim_params, hull_Tinv=hull_Tinv, hull_planes=hull_planes,
         )
         self._np_long = dict(
             surface_link=np.concatenate(s_link) if s_link else np.zeros(0, dtype=np.int64),
             contact_meta=np.concatenate(c_meta).astype(np.int64) if c_meta else np.zeros((0, 4), dtype=np.int64),
             sphere_link=np.asarray(sph_l, dtype=np.int64), tip_links=np.asarray(tip_links, dtype=np.int64),
             sphere_pairs=np.asarray(pairs, dtype=np.int64).reshape(-1, 2).T,
-            prim_link=prim_link, prim_kind=prim_kind,
+            prim_link=prim_link, prim_kind=prim_kind, hull_link=hull_link,
         )
         self.to(self.device, dtype)
 
@@ -262,7 +275,8 @@ class HandModel:
                 _block_points(lg["surface_link"], n["surface_normals_link"], 0.0, L)], 1), dtype=self.dtype,
                 device=self.device),
             "contact": torch.as_tensor(np.concatenate([
-                _block_points(cm, n["contact_points_link"], 1.0, L), _block_points(cm, n["contact_normals_link"], 0.0, L),
+                _block_points(cm, n["contact_points_link"], 1.0, L),
+                _block_points(cm, n["contact_normals_link"], 0.0, L),
                 _block_points(lg["sphere_link"], n["sphere_centers_link"], 1.0, L)], 1), dtype=self.dtype,
                 device=self.device),
         }
@@ -431,20 +445,19 @@ class HandModel:
         return (R @ self._t_palm_center + t, R @ self._t_palm_normal, R @ self._t_palm_approach)
 
     def signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
-        """Signed distance (B, N) of world points (B, N, 3) to the hand's collision primitives (negative inside;
-        box/cylinder/sphere primitives only, mesh collisions are ignored)."""
-        if len(self._t_prim_kind) == 0:
-            return points.new_full(points.shape[:2], float("inf"))
-        T = state.link_transforms[:, self._t_prim_link]  # (B, G, 4, 4) T_world_link
-        Rl, tl = T[..., :3, :3], T[..., :3, 3]
-        Rinv = Rl.transpose(-1, -2)
-        Tinv_link = torch.zeros_like(T)
-        Tinv_link[..., :3, :3] = Rinv
-        Tinv_link[..., :3, 3] = -(Rinv @ tl[..., None])[..., 0]
-        Tinv_link[..., 3, 3] = 1
-        Tinv = self._t_prim_Tinv[None] @ Tinv_link  # world -> primitive
-        d = signed_distance_torch(points, Tinv, self._t_prim_kind, self._t_prim_params)
-        return d.amin(-1)
+        """Signed distance (B, N) of world points (B, N, 3) to the hand's collision geometry, negative inside.
+
+        Boxes, cylinders and spheres are exact; a collision mesh is its convex hull (exact inside, a lower bound
+        of the distance outside, near the hull's edges)."""
+        best = points.new_full(points.shape[:2], float("inf"))
+        if len(self._t_prim_kind):
+            Tinv = self._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link])
+            d = signed_distance_torch(points, Tinv, self._t_prim_kind, self._t_prim_params)
+            best = torch.minimum(best, d.amin(-1))
+        if len(self._t_hull_link):
+            Tinv = self._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link])
+            best = torch.minimum(best, hull_distance_torch(points, Tinv, self._t_hull_planes).amin(-1))
+        return best
 
     # -- assets & info -------------------------------------------------------------------------------------
     def assets(self, cache_dir: str | Path | None = None):

@@ -32,6 +32,8 @@ def render_hand(hand, q, out: str | Path, *, width: int = 640, height: int = 480
     The camera looks at the palm side, from between the palm normal and the side opposite ``normal x approach``
     (the thumb side for the built-in right hands).
     """
+    import torch
+
     from .errors import HandError
 
     os.environ.setdefault("MUJOCO_GL", "egl")
@@ -45,20 +47,22 @@ def render_hand(hand, q, out: str | Path, *, width: int = 640, height: int = 480
     spec.visual.global_.offwidth = max(width, 640)
     spec.visual.global_.offheight = max(height, 480)
     spec.visual.rgba.haze = [0.9, 0.9, 0.92, 1]
-    tex = spec.add_texture(name="bg", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
-                           rgb1=[0.85, 0.87, 0.9], rgb2=[0.85, 0.87, 0.9], width=16, height=16)
+    spec.add_texture(name="bg", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
+                     rgb1=[0.85, 0.87, 0.9], rgb2=[0.85, 0.87, 0.9], width=16, height=16)
     spec.worldbody.add_light(pos=[0, 0, 1.0], dir=[0, 0, -1], diffuse=[0.7, 0.7, 0.7])
     spec.worldbody.add_light(pos=[0.3, 0.3, -0.6], dir=[-0.3, -0.3, 0.6], diffuse=[0.5, 0.5, 0.5])
     tip_links = set(assets.tip_links)
+    has_visuals = any(g.group == 1 for g in spec.geoms)
     for body in spec.bodies:
         for g in body.geoms:
-            g.rgba = [0.92, 0.92, 0.92, 1] if body.name in tip_links else [0.25, 0.25, 0.28, 1]
+            if has_visuals and g.group != 1 and g.type != mujoco.mjtGeom.mjGEOM_MESH:
+                g.rgba = [0, 0, 0, 0]  # show the visual meshes (and collision meshes), hide collision primitives
+            else:
+                g.rgba = [0.92, 0.92, 0.92, 1] if body.name in tip_links else [0.25, 0.25, 0.28, 1]
     for site in spec.sites:
         site.rgba = [0, 0, 0, 0]
     model = spec.compile()
     data = mujoco.MjData(model)
-    import torch
-
     qt = torch.as_tensor([float(v) for v in (q.tolist() if hasattr(q, "tolist") else q)], dtype=hand.dtype)
     full = hand.expand(qt[None].to(hand.device))[0].tolist()
     for jn, v in zip(hand.meta.full_joint_names, full):
@@ -86,7 +90,8 @@ def render_hand(hand, q, out: str | Path, *, width: int = 640, height: int = 480
             img = r.render()
     except Exception as exc:  # no OpenGL context (e.g. MUJOCO_GL unset on a machine without a display)
         raise HandError(f"offscreen rendering failed ({exc}); on a machine without a display set "
-                        f"MUJOCO_GL=egl (or osmesa); MUJOCO_GL is {os.environ.get('MUJOCO_GL')!r}") from None
+                        f"MUJOCO_GL=egl (or osmesa) before mujoco is first imported; "
+                        f"MUJOCO_GL is {os.environ.get('MUJOCO_GL')!r}") from None
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     write_png(out, img)

@@ -40,8 +40,9 @@ def make_transform(xyz=(0, 0, 0), rpy=(0, 0, 0)) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Geom:
-    """One collision shape in its link's frame. ``params``: box (sx, sy, sz) full sizes; cylinder (radius,
-    length) along local z; sphere (radius,); mesh (sx, sy, sz) scale with ``mesh`` the absolute file path."""
+    """One collision (or visual) shape in its link's frame. ``params``: box (sx, sy, sz) full sizes; cylinder
+    (radius, length) along local z; sphere (radius,); mesh (sx, sy, sz) scale with ``mesh`` the absolute file
+    path. A collision mesh stands for its convex hull (as in MuJoCo, PyBullet and SAPIEN)."""
 
     kind: str  # box | cylinder | sphere | mesh
     params: tuple[float, ...]
@@ -55,6 +56,7 @@ class LinkInfo:
     collisions: tuple[Geom, ...]
     mass: float
     line: int | None = None
+    visuals: tuple[Geom, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -170,6 +172,14 @@ def _geom(path: Path, col) -> Geom:
     raise _err(path, shape, "unsupported geometry; use box, cylinder, sphere or mesh")
 
 
+def _visual(path: Path, el) -> Geom | None:
+    """A visual shape, or None when it cannot be used here (e.g. a ``package://`` mesh); visuals never fail."""
+    try:
+        return _geom(path, el)
+    except HandDescriptionError:
+        return None
+
+
 def parse_urdf(path: str | Path) -> URDFInfo:
     """Parse and check a URDF. Raises ``HandDescriptionError`` naming file, element and line."""
     from lxml import etree
@@ -195,11 +205,12 @@ def parse_urdf(path: str | Path) -> URDFInfo:
         if name in links:
             raise _err(path, el, f"duplicate link name {name!r}")
         cols = tuple(_geom(path, c) for c in el.findall("collision"))
+        vis = tuple(g for g in (_visual(path, c) for c in el.findall("visual")) if g is not None)
         mass = 0.0
         inertial = el.find("inertial")
         if inertial is not None and inertial.find("mass") is not None:
             mass = _floats(path, inertial.find("mass"), "value", 1)[0]
-        links[name] = LinkInfo(name, cols, mass, el.sourceline)
+        links[name] = LinkInfo(name, cols, mass, el.sourceline, vis)
     if not links:
         raise _err(path, root, "no <link> elements")
 

@@ -33,9 +33,9 @@ __all__ = ["CoacdParams", "ConvexDecomposition", "decompose_convex", "write_obj_
 @dataclass(frozen=True)
 class CoacdParams:
     """coacd settings. Defaults were chosen with benchmarks/bench_objects.py (see docs/objects.md): concavity
-    threshold 0.05, no remeshing of the (already watertight) input, modest search effort; seconds per object."""
+    threshold 0.03, no remeshing of the (already watertight) input, modest search effort; seconds per object."""
 
-    threshold: float = 0.05
+    threshold: float = 0.03
     max_convex_hull: int = 32
     preprocess_resolution: int = 40
     resolution: int = 1000

@@ -41,7 +41,8 @@ URDF = textwrap.dedent("""\
 def annotation(**over):
     data = {
         "name": "tiny", "urdf": "tiny.urdf", "base_link": "base", "actuated_joints": ["j1", "j2"],
-        "fingers": {"a": {"links": ["f1"], "tip_point": [0, 0, 0.04]}, "b": {"links": ["f2"], "tip_point": [0, 0, 0.04]}},
+        "fingers": {"a": {"links": ["f1"], "tip_point": [0, 0, 0.04]},
+                    "b": {"links": ["f2"], "tip_point": [0, 0, 0.04]}},
         "palm": {"link": "base", "center": [0, 0, 0.005], "normal": [0, 0, 1], "approach": [1, 0, 0]},
         "contact_regions": [{"link": "f1", "kind": "pad", "patch": {"center": [-0.005, 0, 0.02], "normal": [-1, 0, 0],
                                                                      "u": [0, 0, 1], "half_extents": [0.01, 0.003]}}],
@@ -82,7 +83,8 @@ def test_joint_with_missing_child_link_names_element_and_valid_links(tiny):
         load_hand(tiny(urdf=bad))
     msg = str(e.value)
     line = bad.splitlines().index(next(ln for ln in bad.splitlines() if 'link="f9"' in ln)) + 1
-    assert f"tiny.urdf:{line}" in msg and "<joint name='j2'> <child link='f9'>" in msg and "'f9'" in msg and "base, f1, f2" in msg
+    assert f"tiny.urdf:{line}" in msg and "<joint name='j2'> <child link='f9'>" in msg
+    assert "does not exist; links: base, f1, f2" in msg
 
 
 def test_revolute_without_limit_names_joint(tiny):

@@ -240,3 +240,14 @@ def test_self_collision_spheres(hand):
     pen = hand.self_penetration(hand.forward(None, None, q, with_surface=False))
     pen.sum().backward()
     assert torch.isfinite(q.grad).all()
+
+
+def test_palm_frame_is_on_the_palm_and_points_out(hand):
+    st = hand.forward(None, None, hand.pose("open")[None], with_surface=False)
+    centre, normal, approach = hand.palm_frame(st)
+    assert abs(float((normal * approach).sum())) < 0.2, "palm normal and approach axis should be ~perpendicular"
+    geoms = hand.description.urdf.links[hand.meta.palm_link].collisions
+    c = _to_link(st, 0, hand.meta.palm_link, centre.double().numpy())
+    n = _to_link(st, 0, hand.meta.palm_link, (centre + normal).double().numpy()) - c
+    assert abs(signed_distance_np(geoms, c)[0]) < 3e-3, "palm centre should lie on the palm surface"
+    assert signed_distance_np(geoms, c + 5e-3 * n)[0] > 3e-3, "palm normal should point out of the palm"

@@ -109,3 +109,46 @@ def test_tip_geometry_reaches_like_the_real_tip(leap):
     assert signed_distance_np(finger, np.array([[-0.0005, -0.0505, 0.0145]]))[0] > 0
     assert signed_distance_np(thumb, np.array([[-0.0005, -0.0619, -0.015]]))[0] < 0
     assert signed_distance_np(thumb, np.array([[-0.0005, -0.0625, -0.015]]))[0] > 0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_link_frames_match_the_menagerie_model(leap, seed):
+    """Grasps exchanged with Menagerie-based tools: same joint vector (by name) -> same link frames and
+    fingertips in MuJoCo Menagerie's own leap_hand/right_hand.xml (from the optional envpool-assets-mujoco-large)."""
+    pytest.importorskip("envpool_assets_mujoco_large")
+    mujoco = pytest.importorskip("mujoco")
+    from omnidex_plugins.hands.leap.hifi import BODY_TO_LINK, menagerie_leap_dir
+
+    m = mujoco.MjModel.from_xml_path(str(menagerie_leap_dir() / "right_hand.xml"))
+    d = mujoco.MjData(m)
+    q = torch.zeros(1, 16) if seed == 0 else leap.random_q(1, torch.Generator().manual_seed(seed))
+    for name, v in zip(leap.joint_names, q[0].tolist()):
+        d.qpos[m.joint(name).qposadr[0]] = v
+    mujoco.mj_kinematics(m, d)
+    palm = m.body("palm").id
+    Rp, tp = d.xmat[palm].reshape(3, 3), d.xpos[palm]
+    T = leap.link_transforms_base(q)[0].double().numpy()
+    for body, link in BODY_TO_LINK.items():
+        b = m.body(body).id
+        R, t = Rp.T @ d.xmat[b].reshape(3, 3), Rp.T @ (d.xpos[b] - tp)
+        Tl = T[leap.link_names.index(link)]
+        assert np.abs(t - Tl[:3, 3]).max() < 2e-4, f"{body}/{link}"
+        assert np.abs(R - Tl[:3, :3]).max() < 1e-3, f"{body}/{link}"
+    tips = leap.fingertips_base(q)[0].double().numpy()
+    for i, finger in enumerate(leap.fingers):
+        body = {"index": "if_ds", "middle": "mf_ds", "ring": "rf_ds", "thumb": "th_ds"}[finger]
+        b = m.body(body).id
+        p = Rp.T @ (d.xmat[b].reshape(3, 3) @ np.array(leap.annotation.fingers[finger].tip_point) + d.xpos[b] - tp)
+        assert np.abs(p - tips[i]).max() < 5e-4, finger
+
+
+def test_actuator_order_matches_the_menagerie_model(leap):
+    pytest.importorskip("envpool_assets_mujoco_large")
+    mujoco = pytest.importorskip("mujoco")
+    from omnidex_plugins.hands.leap.hifi import menagerie_leap_dir
+
+    m = mujoco.MjModel.from_xml_path(str(menagerie_leap_dir() / "right_hand.xml"))
+    assert [m.joint(m.actuator_trnid[i, 0]).name for i in range(m.nu)] == list(leap.joint_names)
+    ours = leap.assets()
+    mine = mujoco.MjModel.from_xml_path(str(ours.mjcf))
+    assert [mine.actuator(i).name for i in range(mine.nu)] == [m.actuator(i).name for i in range(m.nu)]

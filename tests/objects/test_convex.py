@@ -68,5 +68,5 @@ def test_crash_in_coacd_retries_with_remeshing(tiny, monkeypatch):
         return real_run(cmd, **kw)
 
     monkeypatch.setattr(convex.subprocess, "run", flaky)
-    pieces = decompose_convex(tiny, cache=False).pieces
+    pieces = decompose_convex(tiny, CoacdParams(preprocess_resolution=10, resolution=300), cache=False).pieces
     assert modes == ["off", "on"] and pieces

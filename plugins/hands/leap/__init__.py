@@ -25,3 +25,7 @@ def make_leap(**kwargs):
 def register_hands(register):
     register("leap", make_leap, requires=["pytorch_kinematics", "trimesh"],
              description="LEAP Hand v1, right (16 DoF); Menagerie joint names")
+    from .hifi import MODULE, make_leap_hifi
+
+    register("leap_hifi", make_leap_hifi, requires=["pytorch_kinematics", "trimesh", "mujoco", "manifold3d", MODULE],
+             extra="hands-hifi", description="LEAP Hand v1 with MuJoCo Menagerie geometry (optional assets package)")

@@ -35,7 +35,7 @@ FINGER = {
     ],
     "fingertip": [  # distal phalanx with a rounded tip (reaches y = -0.050 like the real tip)
         ("box", (-0.0005, -0.01975, 0.0145), (0.021, 0.0395, 0.0244)),
-        ("cyl", (-0.0005, -0.0395, 0.0145), 0.0105, 0.0244, "z"),
+        ("cyl", (-0.0005, -0.0395, 0.0145), 0.0105, 0.0243, "z"),  # caps 0.05 mm inside the box faces
     ],
 }
 THUMB = {
@@ -52,7 +52,7 @@ THUMB = {
     "thumb_fingertip": [  # servo + rounded tip (reaches y = -0.062 like the real tip)
         ("box", (0.0, -0.0085, -0.015), (0.020, 0.036, 0.024)),
         ("box", (-0.0005, -0.039, -0.015), (0.021, 0.025, 0.024)),
-        ("cyl", (-0.0005, -0.0515, -0.015), 0.0105, 0.024, "z"),
+        ("cyl", (-0.0005, -0.0515, -0.015), 0.0105, 0.0239, "z"),  # (no coplanar faces)
     ],
 }
 PALM = [  # palm_lower, axis-aligned in the base frame; the palm surface is z = -0.0345 (normal -z)
@@ -120,7 +120,8 @@ def main(facts_path: str) -> None:
             f'    <origin xyz="{_fmt(j["origin_xyz"])}" rpy="{_fmt(j["origin_rpy"])}"/>\n'
             f'    <parent link="{j["parent"]}"/>\n    <child link="{child}"/>\n'
             f'    <axis xyz="{_fmt(j["axis"])}"/>\n'
-            f'    <limit lower="{lo}" upper="{hi}" effort="{j["limit"]["effort"]}" velocity="{j["limit"]["velocity"]}"/>\n'
+            f'    <limit lower="{lo}" upper="{hi}" effort="{j["limit"]["effort"]}" '
+            f'velocity="{j["limit"]["velocity"]}"/>\n'
             f'  </joint>')
     for finger in facts["fingers"].values():
         tip_link = finger["tip_link"]

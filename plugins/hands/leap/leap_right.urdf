@@ -79,7 +79,7 @@
     </collision>
     <collision>
       <origin xyz="-0.0005 -0.0395 0.0145" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0105" length="0.0244"/></geometry>
+      <geometry><cylinder radius="0.0105" length="0.0243"/></geometry>
     </collision>
   </link>
   <link name="mcp_joint_2">
@@ -135,7 +135,7 @@
     </collision>
     <collision>
       <origin xyz="-0.0005 -0.0395 0.0145" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0105" length="0.0244"/></geometry>
+      <geometry><cylinder radius="0.0105" length="0.0243"/></geometry>
     </collision>
   </link>
   <link name="mcp_joint_3">
@@ -191,7 +191,7 @@
     </collision>
     <collision>
       <origin xyz="-0.0005 -0.0395 0.0145" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0105" length="0.0244"/></geometry>
+      <geometry><cylinder radius="0.0105" length="0.0243"/></geometry>
     </collision>
   </link>
   <link name="pip_4">
@@ -255,7 +255,7 @@
     </collision>
     <collision>
       <origin xyz="-0.0005 -0.0515 -0.015" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0105" length="0.024"/></geometry>
+      <geometry><cylinder radius="0.0105" length="0.0239"/></geometry>
     </collision>
   </link>
   <link name="index_tip">
