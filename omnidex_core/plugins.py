@@ -138,6 +138,7 @@ class PluginRegistry:
         self.failures: list[LoadFailure] = list(failures)
         self._entries: dict[str, dict[str, PluginEntry]] = {k: {} for k in KINDS}
         self._aliases: dict[str, dict[str, str]] = {k: {} for k in KINDS}
+        self._shared: dict[tuple[str, str], Any] = {}
         sources = sources or {}
         for kind, hook_name in KINDS.items():
             caller = getattr(pm.hook, hook_name)
@@ -193,6 +194,13 @@ class PluginRegistry:
 
     def create(self, kind: str, name: str, **kwargs: Any) -> Any:
         return self.get(kind, name).create(**kwargs)
+
+    def shared(self, kind: str, name: str) -> Any:
+        """One instance per (kind, name) for this registry's lifetime (e.g. a hand model reused by a worker)."""
+        key = (kind, self.get(kind, name).name)
+        if key not in self._shared:
+            self._shared[key] = self.create(kind, name)
+        return self._shared[key]
 
     def _check_kind(self, kind: str) -> None:
         if kind not in KINDS:

@@ -59,17 +59,6 @@ def dataset_object(store: DatasetStore, name: str):
     return find_object(name)
 
 
-_HANDS: dict[str, Any] = {}
-
-
-def _hand(name: str):
-    if name not in _HANDS:
-        from ..plugins import registry
-
-        _HANDS[name] = registry().create("hands", name)
-    return _HANDS[name]
-
-
 def validate_unit(job: ValidationJob) -> list[dict[str, Any]]:
     """Run one work unit; returns the result rows (in the unit's grasp order)."""
     store = DatasetStore.open(job.dataset)
@@ -92,7 +81,8 @@ def validate_records(records: Sequence[GraspRecord], sim: str, protocol_name: st
                 asset = load_object(rec.object)
                 if rec.object_scale != 1.0:
                     asset = asset.scaled(rec.object_scale)
-                scene = SimScene(_hand(rec.hand), rec.object, asset.convex_pieces(), protocol.physics)
+                scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(),
+                                 protocol.physics)
                 backend = registry().create("sims", sim)
                 backend.load(scene)
                 scenes[key] = (backend, scene)

@@ -130,3 +130,9 @@ def test_builtin_plugins_come_through_the_same_entry_points():
     eps = [ep for ep in md.entry_points(group="omnidex") if ep.dist and ep.dist.name == "omnidex"]
     assert {ep.name for ep in eps} >= {"leap", "dlr_hit2", "builtin_objects", "mesh_dir"}
     assert all(ep.value.startswith("omnidex_plugins.") for ep in eps)
+
+
+def test_shared_instances_are_created_once_per_name(make_registry):
+    reg = make_registry(_plugin(register_hands=lambda register: register("g", Gripper, aliases=["gg"])))
+    assert reg.shared("hands", "g") is reg.shared("hands", "gg")
+    assert reg.shared("hands", "g") is not reg.create("hands", "g")
