@@ -187,7 +187,8 @@ class Gravity6Protocol(BaseModel, Protocol):
             backend.set_targets(grasp.squeeze)  # close onto the object before gravity acts
             backend.step(self.settle_steps)
             start = backend.object_pose()
-            backend.set_gravity(R.T @ np.array([0.0, 0.0, -self.gravity]))
+            # DexGraspNet puts gravity along -y of a world rotated by R (so the z-rotations differ too)
+            backend.set_gravity(R.T @ np.array([0.0, -self.gravity, 0.0]))
             backend.step(steps)
             trans, rot = _displacement(start, backend.object_pose())
             touching = any(c.other == "object" for c in backend.contacts(self.contact_margin_m))

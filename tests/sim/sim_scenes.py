@@ -1,6 +1,6 @@
 """A known-good grasp built physically: the LEAP hand closed around a cylinder lying under its palm.
 
-The grasp is found by closing the hand in MuJoCo against the cylinder held immovable (1000 kg), reading the joint
+The grasp is found by closing the hand in MuJoCo (wrist fixed) against the cylinder held immovable (1e7 kg), reading the joint
 angles where the fingers stopped, and deriving pregrasp (opened 0.25 rad, backed off 5 mm along the palm normal)
 and squeeze (closed 0.2 rad further), the three states the validators use.
 """
@@ -33,7 +33,8 @@ def make_leap():
 
 
 def make_power_grasp(hand) -> GraspStates:
-    physics = get_protocol("fc").physics.model_copy(update={"object_mass": 1000.0})
+    # Closing against an immovable cylinder on a fixed wrist: the stored states then touch without sinking in.
+    physics = get_protocol("fc").physics.model_copy(update={"object_mass": 1e7, "fixed_base": True})
     backend = registry().create("sims", "mujoco")
     backend.load(SimScene(hand, "cylinder", [cylinder()], physics))
     lo, hi = hand.lower.numpy(), hand.upper.numpy()
