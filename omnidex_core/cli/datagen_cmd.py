@@ -35,7 +35,7 @@ def resolve_types(spec: str, hand_name: str) -> list[int]:
 
     kb = load_taxonomy()
     fingers = hand_finger_names(hand_name).fingers
-    verdicts = {v.grasp_type.id: v for v in assess_types(fingers, hand_name)}
+    verdicts = {v.type.id: v for v in assess_types(fingers, hand_name)}
     if spec.strip().lower() == "all":
         return [i for i, v in verdicts.items() if v.feasible]
     out = []
@@ -62,7 +62,7 @@ def _run(out: Path, cfg, executor: str, workers: int, ray_address: Optional[str]
                             progress=lambda d, t: bar.update(task, completed=d, total=t))
 
 
-def _metrics(path: Path) -> dict:
+def _metrics(path: Path):
     from ..datagen.metrics import metrics_for_dataset
 
     return metrics_for_dataset(path)
@@ -106,7 +106,7 @@ def attach(app: typer.Typer) -> None:
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol)
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
-        summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done,
+        summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
                    "validated": run.validated, "elapsed_s": run.elapsed_s,
                    "grasps_per_s": run.grasps / run.elapsed_s if run.elapsed_s > 0 else None,
@@ -128,7 +128,7 @@ def attach(app: typer.Typer) -> None:
 
         data = _metrics(path)
         if json_:
-            print_json({"schema": 1, "dataset": str(path), "metrics": data})
+            print_json({"schema": 1, "dataset": str(path), "metrics": data.model_dump(mode="json")})
             return
         console.print(format_table({path.name: data}))
 
@@ -160,8 +160,9 @@ def attach(app: typer.Typer) -> None:
             cfg = GenerateConfig(method=method, **base)
             _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method)
             rows[method] = _metrics(out / method.replace("+", "_"))
+        dumped = {k: v.model_dump(mode="json") for k, v in rows.items()}
+        (out / "ablation.json").write_text(json.dumps(dumped, indent=2))
         if json_:
-            print_json({"schema": 1, "out": str(out), "rows": rows})
+            print_json({"schema": 1, "out": str(out), "rows": dumped})
             return
         console.print(format_table(rows))
-        (out / "ablation.json").write_text(json.dumps(rows, indent=2, default=str))

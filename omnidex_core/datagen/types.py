@@ -65,6 +65,7 @@ class PrimaryContacts:
     normals: torch.Tensor  # (N, 2, 3) outward unit surface normals
     dfc: torch.Tensor  # (N,) ||G c||^2 of each pair (lower = closer to force closure)
     part: str
+    stats: dict[str, float] = field(default_factory=dict)  # sampler bookkeeping (candidates, acceptance, ...)
 
 
 @dataclass
@@ -82,6 +83,7 @@ class InitialPoses:
     active_joints: torch.Tensor  # (n_dof,) bool: joints the optimiser may move (active fingers)
     collisions: torch.Tensor  # (B,) long: skeleton-object collision count that passed the threshold
     config: GraspConfiguration
+    stats: dict[str, float] = field(default_factory=dict)  # sampler bookkeeping (acceptance rate, rounds, ...)
 
 
 @dataclass
@@ -93,6 +95,9 @@ class OptimResult:
     q: torch.Tensor  # (B, n_dof)
     energies: dict[str, torch.Tensor]  # name -> (B,), e.g. align, dfc, pen, spen, joints, total
     init: InitialPoses | None = None
+    # (B, K) long, indices into HandState.contact_points of each sample's final contacts when they are not given
+    # by init.target_regions (the DexGraspNet-style baseline's 4 resampled contacts); None for ours
+    contact_index: torch.Tensor | None = None
 
 
 @dataclass

@@ -1,0 +1,66 @@
+"""Time the DataGen optimiser (+ derive_states + realised_semantics) on LEAP: a batch of B pinch grasps on a
+built-in object for the default number of steps, single-threaded. Prints seconds per batch and per grasp.
+
+    python benchmarks/bench_datagen_optimize.py [--batch 64] [--object screwdriver_001] [--steps N] [--profile]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "datagen"))
+
+from optim_scenes import make_leap, pinch_init  # noqa: E402
+
+from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
+from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
+from omnidex_core.datagen.states import derive_states  # noqa: E402
+from omnidex_core.plugins import registry  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--batch", type=int, default=64)
+    ap.add_argument("--object", default="screwdriver_001")
+    ap.add_argument("--steps", type=int, default=None)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--profile", action="store_true")
+    a = ap.parse_args()
+    torch.set_num_threads(a.threads)
+    hand = make_leap()
+    asset = registry().create("objects", "builtin").load(a.object)
+    c = asset.center_mass
+    init = pinch_init(hand, asset, [c[0], c[1], c[2]], [0, 1, 0], [0, 0, -1], batch=a.batch, noise=0.005)
+    cfg = OptimConfig() if a.steps is None else OptimConfig(steps=a.steps)
+    geom = object_geometry(asset, cfg.n_object_points)
+    optimise(hand, asset, init, OptimConfig(steps=2), geom)  # warm-up
+    if a.profile:
+        from torch.profiler import ProfilerActivity, profile
+
+        with profile(activities=[ProfilerActivity.CPU]) as prof:
+            optimise(hand, asset, init, OptimConfig(steps=20), geom)
+        print(prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=25))
+    t0 = time.perf_counter()
+    res = optimise(hand, asset, init, cfg, geom)
+    t1 = time.perf_counter()
+    batch = derive_states(hand, asset, res)
+    t2 = time.perf_counter()
+    realised_semantics(hand, asset, batch)
+    t3 = time.perf_counter()
+    B = a.batch
+    print(f"hand=leap object={a.object} batch={B} steps={cfg.steps} threads={a.threads}")
+    print(f"optimise: {t1 - t0:.2f} s/batch  {(t1 - t0) / B * 1000:.1f} ms/grasp  "
+          f"{(t1 - t0) / cfg.steps * 1000:.1f} ms/step")
+    print(f"derive_states: {(t2 - t1) / B * 1000:.1f} ms/grasp   realised_semantics: {(t3 - t2) / B * 1000:.1f} ms/grasp")
+    e = res.energies
+    print(f"mean pen_depth {e['pen_depth'].mean() * 1000:.3f} mm  mean touch/region "
+          f"{e['touch'].mean() / len(init.target_regions) * 1000:.2f} mm")
+
+
+if __name__ == "__main__":
+    main()

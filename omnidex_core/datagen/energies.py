@@ -1,0 +1,280 @@
+"""Grasp energy terms of the DataGen optimiser (and of the DexGraspNet-style baseline), each a plain function.
+
+Every term maps a batch of hand states to one value per sample, ``(B,)``; the optimiser adds them with the
+weights of an :class:`EnergyWeights` (a weight of 0 switches a term off, which is how ablations are run):
+
+    terms = {"align": contact_alignment(st, reg, tp, sdf).align, "pen": penetration_hand_into_object(st, sdf), ...}
+    total = weighted_sum(terms, weights)
+
+Units: metres (distances, depths), radians (joint violations); the normal term is unitless in [0, 1] per region.
+All object quantities are in the object frame, like the hand states the optimiser builds.
+
+Semantic contact alignment (the paper's term), per designated contact region k with region points P_k (from
+``hand.meta.regions[k].start:stop``) and object target point t_k:
+
+* ``c_k = argmin_{p in P_k} |p - t_k|``: the region point closest to its target (selection re-done every step,
+  so a region may roll over the target rather than being glued to one sampled point);
+* ``align = sum_k |c_k - t_k|``  pulls the region onto its target;
+* ``touch = sum_k |sdf(c_k)|``   makes that point lie on the surface (lets it slide to a reachable spot near the
+  target when the exact target cannot be reached without penetrating);
+* ``normal = sum_k (1 + n_hand(c_k) . n_obj(c_k)) / 2``  the region's outward normal opposes the object's outward
+  normal at the contact (0 when facing, 1 when pointing away), so the region touches with its pad, not its back.
+
+``dfc`` is the DFC energy ``||G c||^2`` of the contact points ``c_k`` with the object's outward normals there
+(``omnidex_core.datagen.dfc.dfc_energy``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Mapping, NamedTuple, Sequence
+
+import torch
+from pydantic import BaseModel, ConfigDict, Field
+from torch import Tensor
+
+from .dfc import dfc_energy
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..hands import HandModel, HandState
+    from ..objects.sdf import SDFGrid
+
+__all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTerms", "region_point_index",
+           "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
+           "penetration_object_into_hand", "self_penetration", "joint_limits", "hand_keypoints",
+           "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf"]
+
+
+class EnergyWeights(BaseModel):
+    """Weights of the OmniDex grasp energy; 0 switches a term off (it is then not computed)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    align: float = Field(100.0, ge=0, description="sum_k |c_k - t_k| (m)")
+    touch: float = Field(300.0, ge=0, description="sum_k |sdf(c_k)| (m)")
+    normal: float = Field(0.5, ge=0, description="sum_k (1 + n_hand . n_obj) / 2")
+    dfc: float = Field(1.0, ge=0, description="||G c||^2 of the region contacts")
+    pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
+    pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
+    spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
+    joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
+
+
+class DexGraspNetWeights(BaseModel):
+    """DexGraspNet's energy weights: E = E_fc + 100 E_dis + 100 E_pen + 10 E_spen + 1 E_joints."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    fc: float = Field(1.0, ge=0)
+    dis: float = Field(100.0, ge=0)
+    pen: float = Field(100.0, ge=0)
+    spen: float = Field(10.0, ge=0)
+    joints: float = Field(1.0, ge=0)
+
+
+def weighted_sum(terms: Mapping[str, Tensor], weights: BaseModel | Mapping[str, float]) -> Tensor:
+    """sum_name weight[name] * terms[name] over the terms that have a non-zero weight -> (B,)."""
+    w = weights.model_dump() if isinstance(weights, BaseModel) else dict(weights)
+    total = None
+    for name, value in terms.items():
+        k = float(w.get(name, 0.0))
+        if k == 0.0:
+            continue
+        total = k * value if total is None else total + k * value
+    if total is None:
+        first = next(iter(terms.values()))
+        return torch.zeros_like(first)
+    return total
+
+
+def object_sdf(sdf: "SDFGrid", points: Tensor) -> tuple[Tensor, Tensor]:
+    """Signed distance (...,) (differentiable) and outward unit normal (..., 3) (detached) at ``points`` (..., 3).
+
+    Outside the grid the distance is the grid's cheap bound (distance to the grid box + the value there), which is
+    what an optimiser needs (a gradient towards the object) without an exact mesh query per step."""
+    q = sdf(points, exact_outside=False)
+    return q.distance, torch.nn.functional.normalize(q.gradient, dim=-1, eps=1e-9)
+
+
+# -- designated contact regions --------------------------------------------------------------------------------
+def region_point_index(hand: "HandModel", regions: Sequence[int]) -> tuple[Tensor, Tensor]:
+    """Point indices of the given regions into ``HandState.contact_points``, padded: (K, M) long and (K, M) bool
+    mask (True = a real point). M is the largest region's size."""
+    spans = [(hand.meta.regions[r].start, hand.meta.regions[r].stop) for r in regions]
+    m = max((b - a for a, b in spans), default=1)
+    idx = torch.zeros(len(spans), m, dtype=torch.long, device=hand.device)
+    mask = torch.zeros(len(spans), m, dtype=torch.bool, device=hand.device)
+    for k, (a, b) in enumerate(spans):
+        idx[k, :b - a] = torch.arange(a, b, device=hand.device)
+        idx[k, b - a:] = a
+        mask[k, :b - a] = True
+    return idx, mask
+
+
+class RegionContacts(NamedTuple):
+    """The contact point of each designated region: its point closest to the region's target."""
+
+    points: Tensor  # (B, K, 3)
+    normals: Tensor  # (B, K, 3) hand outward normals
+    index: Tensor  # (B, K) long: index into HandState.contact_points
+
+
+def region_contacts(state: "HandState", region_index: tuple[Tensor, Tensor], targets: Tensor) -> RegionContacts:
+    """For each region k (``region_point_index``) the point closest to ``targets`` (B, K, 3)."""
+    idx, mask = region_index
+    B = state.contact_points.shape[0]
+    K, M = idx.shape
+    pts = state.contact_points[:, idx.reshape(-1)].view(B, K, M, 3)
+    d2 = (pts.detach() - targets.detach()[:, :, None]).square().sum(-1)
+    d2 = d2.masked_fill(~mask[None], float("inf"))
+    j = d2.argmin(-1)  # (B, K)
+    sel = idx[None].expand(B, K, M).gather(2, j[..., None])[..., 0]  # (B, K)
+    flat = sel.reshape(B, K)
+    gidx = flat[..., None].expand(B, K, 3)
+    return RegionContacts(state.contact_points.gather(1, gidx), state.contact_normals.gather(1, gidx), flat)
+
+
+class AlignmentTerms(NamedTuple):
+    """The parts of the semantic contact alignment (each (B,)) and the contacts they were computed at."""
+
+    align: Tensor
+    touch: Tensor
+    normal: Tensor
+    contacts: RegionContacts
+    object_normals: Tensor  # (B, K, 3) outward object normals at the contacts (detached)
+    sdf: Tensor  # (B, K) signed distance of the contacts
+
+
+def contact_alignment(state: "HandState", region_index: tuple[Tensor, Tensor], targets: Tensor,
+                      sdf: "SDFGrid") -> AlignmentTerms:
+    """Semantic contact alignment of the designated regions to their target object points (see module doc).
+
+    region_index: from ``region_point_index(hand, init.target_regions)``; targets: (B, K, 3) object points."""
+    c = region_contacts(state, region_index, targets)
+    d, n_obj = object_sdf(sdf, c.points)
+    align = (c.points - targets).square().sum(-1).add(1e-10).sqrt().sum(-1)
+    touch = d.abs().sum(-1)
+    normal = ((1.0 + (c.normals * n_obj).sum(-1)) * 0.5).sum(-1)
+    return AlignmentTerms(align, touch, normal, c, n_obj, d)
+
+
+def dfc(points: Tensor, object_normals: Tensor, center: Tensor | None = None) -> Tensor:
+    """DFC energy (B,) of contact points (B, K, 3) with the object's outward normals there (B, K, 3)."""
+    return dfc_energy(points, object_normals, center)
+
+
+# -- penetration, limits ---------------------------------------------------------------------------------------
+def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: str = "sum",
+                                 k: int | None = None) -> Tensor:
+    """Hand surface points inside the object: sum (or max, ``reduce="max"``) of relu(-sdf) over the hand's
+    surface samples -> (B,) metres. Needs a state with ``with_surface=True``.
+
+    ``k``: only the k samples deepest in (or closest to) the object per grasp carry the gradient (a no-grad pass
+    ranks them first); exact whenever at most k samples penetrate, and much cheaper for large batches."""
+    if state.surface_points is None:
+        raise ValueError("penetration_hand_into_object needs hand.forward(..., with_surface=True)")
+    pts = state.surface_points
+    if k is not None and k < pts.shape[1]:
+        with torch.no_grad():  # rank: outside the grid box the box distance is a lower bound, skip the lookup
+            flat = pts.detach().reshape(-1, 3)
+            b = torch.as_tensor(sdf.bounds, dtype=flat.dtype, device=flat.device)
+            box = (torch.relu(b[0] - flat) + torch.relu(flat - b[1])).norm(dim=-1)
+            inside = box == 0
+            d_all = box + 1.0
+            if inside.any():
+                d_all[inside] = sdf(flat[inside], exact_outside=False).distance
+            d_all = d_all.view(pts.shape[:2])
+        idx = d_all.topk(k, dim=-1, largest=False).indices
+        pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
+    depth = torch.relu(-sdf(pts, exact_outside=False).distance)
+    return depth.amax(-1) if reduce == "max" else depth.sum(-1)
+
+
+def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_points: Tensor, *,
+                                 reduce: str = "sum", k: int | None = None) -> Tensor:
+    """Object surface points (N, 3) or (B, N, 3) inside the hand's collision geometry: sum (or max) of
+    relu(-hand.signed_distance) -> (B,) metres.
+
+    ``k``: only the k object points closest to the hand per grasp are measured exactly, ranked by the distance to
+    the hand's self-collision spheres (cheap); exact whenever the k nearest by that proxy include every point
+    inside the hand."""
+    B = state.q.shape[0]
+    pts = object_points if object_points.dim() == 3 else object_points[None].expand(B, -1, -1)
+    if k is not None and k < pts.shape[1]:
+        with torch.no_grad():
+            proxy = (torch.cdist(pts, state.sphere_centers.detach()) - state.sphere_radii).amin(-1)
+            idx = proxy.topk(k, dim=-1, largest=False).indices
+        pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
+    depth = torch.relu(-hand.signed_distance(state, pts))
+    return depth.amax(-1) if reduce == "max" else depth.sum(-1)
+
+
+def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:
+    """Hand self-penetration (B,): sum of the overlaps of the hand's self-collision spheres (metres)."""
+    return hand.self_penetration(state)
+
+
+def joint_limits(q: Tensor, hand: "HandModel") -> Tensor:
+    """Hinge on joint-limit violation: sum_j relu(q_j - upper_j) + relu(lower_j - q_j) -> (B,) radians."""
+    return (torch.relu(q - hand.upper) + torch.relu(hand.lower - q)).sum(-1)
+
+
+# -- DexGraspNet's energy (baseline) ---------------------------------------------------------------------------
+def hand_keypoints(state: "HandState") -> tuple[Tensor, Tensor]:
+    """One keypoint per hand link that has self-collision spheres (the mean of its sphere centres): (B, L', 3)
+    and the (L',) link index of each keypoint."""
+    links = torch.unique(state.sphere_link)
+    onehot = (state.sphere_link[None] == links[:, None]).to(state.sphere_centers.dtype)  # (L', S)
+    onehot = onehot / onehot.sum(-1, keepdim=True)
+    return torch.einsum("ls,bsi->bli", onehot, state.sphere_centers), links
+
+
+def keypoint_self_penetration(state: "HandState", hand: "HandModel", threshold: float = 0.02) -> Tensor:
+    """DexGraspNet's E_spen: sum over keypoint pairs of relu(threshold - |k_i - k_j|) (B,), over pairs of links
+    on different fingers (or a finger and the palm), which do not touch in any normal pose."""
+    kp, links = hand_keypoints(state)
+    pairs = _keypoint_pairs(hand, links)
+    if pairs.shape[1] == 0:
+        return kp.new_zeros(kp.shape[0])
+    d = (kp[:, pairs[0]] - kp[:, pairs[1]]).square().sum(-1).add(1e-12).sqrt()
+    return torch.relu(threshold - d).sum(-1)
+
+
+_PAIR_CACHE: dict[tuple[int, tuple[int, ...]], Tensor] = {}
+
+
+def _keypoint_pairs(hand: "HandModel", links: Tensor) -> Tensor:
+    key = (id(hand), tuple(links.tolist()))
+    if key not in _PAIR_CACHE:
+        finger_of = {}
+        for f, lks in hand.meta.finger_links.items():
+            for ln in lks:
+                finger_of[hand.meta.link_names.index(ln)] = f
+        li = links.tolist()
+        pairs = [(a, b) for a in range(len(li)) for b in range(a + 1, len(li))
+                 if finger_of.get(li[a]) != finger_of.get(li[b]) and finger_of.get(li[a]) is not None
+                 and finger_of.get(li[b]) is not None]
+        _PAIR_CACHE[key] = torch.tensor(pairs, dtype=torch.long, device=links.device).reshape(-1, 2).T
+    return _PAIR_CACHE[key]
+
+
+def dexgraspnet_energy(state: "HandState", hand: "HandModel", contact_index: Tensor, sdf: "SDFGrid",
+                       object_points: Tensor, weights: DexGraspNetWeights | None = None
+                       ) -> tuple[Tensor, dict[str, Tensor]]:
+    """DexGraspNet's energy E = E_fc + 100 E_dis + 100 E_pen + 10 E_spen + E_joints on the same primitives.
+
+    contact_index: (B, 4) long indices into ``state.contact_points`` (the hand's contact candidates), resampled by
+    the baseline's annealing optimiser; object_points (N, 3) object surface samples for E_pen.
+    Returns (total (B,), terms {"fc", "dis", "pen", "spen", "joints"} each (B,)).
+    """
+    w = weights or DexGraspNetWeights()
+    gidx = contact_index[..., None].expand(*contact_index.shape, 3)
+    cp = state.contact_points.gather(1, gidx)
+    d, n_obj = object_sdf(sdf, cp)
+    terms = {
+        "fc": dfc_energy(cp, n_obj),
+        "dis": d.abs().sum(-1),
+        "pen": penetration_object_into_hand(state, hand, object_points),
+        "spen": keypoint_self_penetration(state, hand),
+        "joints": joint_limits(state.q, hand),
+    }
+    return weighted_sum(terms, w), terms

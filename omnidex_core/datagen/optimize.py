@@ -1,0 +1,170 @@
+"""The DataGen grasp optimiser: batched Adam over wrist translation, 6-D wrist rotation and the ACTIVE joints.
+
+    res = optimise(hand, asset, init, OptimConfig())      # OptimResult: final poses + every energy term (B,)
+
+Energy (``energies.py``): semantic contact alignment of the designated regions (align + touch + normal), DFC of
+their contacts, hand-into-object and object-into-hand penetration, self-penetration and the joint-limit hinge,
+added with ``OptimConfig.weights``. Non-active joints stay at their initial values; active joints are clamped into
+the limits after every step (the hinge keeps the gradient honest between). The learning rates follow a cosine
+schedule from ``lr_*`` down to ``lr_* * lr_final``; the penetration weights ramp up from ``pen_ramp_start`` of
+their value to the full value over the first ``pen_ramp`` fraction of the steps (contacts first, then clean up).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import torch
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
+from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, penetration_hand_into_object,
+                       penetration_object_into_hand, region_point_index, self_penetration)
+from .types import InitialPoses, OptimResult
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..hands import HandModel
+    from ..objects.asset import ObjectAsset
+    from ..objects.sdf import SDFGrid
+
+__all__ = ["OptimConfig", "optimise", "grasp_energies", "ObjectGeometry", "object_geometry"]
+
+_PEN_TERMS = ("pen", "pen_obj")
+
+
+class OptimConfig(BaseModel):
+    """Optimiser settings (defaults tuned on LEAP + the built-in library)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    steps: int = Field(150, ge=0)
+    lr_pos: float = Field(0.002, gt=0, description="Adam step size of the wrist translation (m)")
+    lr_rot: float = Field(0.01, gt=0, description="Adam step size of the 6-D rotation entries")
+    lr_joint: float = Field(0.03, gt=0, description="Adam step size of the active joints (rad)")
+    lr_final: float = Field(0.1, gt=0, le=1, description="final learning rate as a fraction of the initial")
+    pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
+    pen_ramp_start: float = Field(0.1, ge=0, le=1)
+    weights: EnergyWeights = Field(default_factory=EnergyWeights)
+    n_object_points: int = Field(512, ge=0, description="object surface samples for object-into-hand penetration")
+    pen_k: int | None = Field(256, ge=1, description="hand samples per grasp that carry the penetration gradient "
+                              "(the deepest; None = all)")
+    pen_obj_k: int | None = Field(48, ge=1, description="object samples per grasp measured against the hand "
+                                  "(the nearest to it; None = all)")
+    sdf_resolution: int = Field(96, ge=8)
+    seed: int = 0
+
+
+class ObjectGeometry:
+    """What the energies need of an object: its SDF grid and surface samples (torch, object frame)."""
+
+    def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor):
+        self.sdf = sdf
+        self.points = points  # (N, 3)
+        self.normals = normals  # (N, 3)
+
+
+def object_geometry(asset: "ObjectAsset", n_points: int = 512, seed: int = 0, resolution: int = 96,
+                    dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu") -> ObjectGeometry:
+    """SDF grid (``asset.sdf``, cached) and ``n_points`` surface samples of an object."""
+    s = asset.sample_surface(max(n_points, 1), seed=seed)
+    pts = torch.as_tensor(s.points, dtype=dtype, device=device)[:n_points]
+    nrm = torch.as_tensor(s.normals, dtype=dtype, device=device)[:n_points]
+    return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm)
+
+
+def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
+                   q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
+                   region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
+                   pen_obj_k: int | None = None) -> dict[str, torch.Tensor]:
+    """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
+
+    wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof)."""
+    w = weights
+    ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
+    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
+    terms: dict[str, torch.Tensor] = {}
+    if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc):
+        al = contact_alignment(st, ridx, init.target_points, geom.sdf)
+        terms.update(align=al.align, touch=al.touch, normal=al.normal)
+        if w.dfc:
+            terms["dfc"] = dfc(al.contacts.points, al.object_normals)
+    if w.pen:
+        terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k)
+    if w.pen_obj and len(geom.points):
+        terms["pen_obj"] = penetration_object_into_hand(st, hand, geom.points, k=pen_obj_k)
+    if w.spen:
+        terms["spen"] = self_penetration(st, hand)
+    if w.joints:
+        terms["joints"] = joint_limits(q, hand)
+    return terms
+
+
+def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0) -> torch.Tensor:
+    w = weights.model_dump()
+    total = None
+    for name, v in terms.items():
+        k = w.get(name, 0.0) * (pen_scale if name in _PEN_TERMS else 1.0)
+        if k:
+            total = k * v if total is None else total + k * v
+    return total if total is not None else next(iter(terms.values())) * 0
+
+
+def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: OptimConfig | None = None,
+             geom: ObjectGeometry | None = None) -> OptimResult:
+    """Optimise B initial poses; returns the final poses and every energy term per sample.
+
+    ``energies`` holds each weighted term's raw value (B,) (align, touch, normal, dfc, pen, pen_obj, spen,
+    joints), ``total`` (B,) with the full weights, and two diagnostics in metres: ``pen_depth`` (deepest hand
+    surface sample inside the object) and ``pen_obj_depth`` (deepest object sample inside the hand).
+    ``geom`` (SDF + surface samples) may be passed in to share it across calls on the same object."""
+    cfg = cfg or OptimConfig()
+    dt, dev = hand.dtype, hand.device
+    geom = geom or object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev)
+    B = init.q.shape[0]
+    active = init.active_joints.to(dev).bool()
+    q0 = init.q.to(dev, dt).detach()
+    lo, hi = hand.lower[active], hand.upper[active]
+    pos = init.wrist_pos.to(dev, dt).detach().clone().requires_grad_(True)
+    rot = matrix_to_rot6d(init.wrist_rot.to(dev, dt)).detach().clone().requires_grad_(True)
+    qa = q0[:, active].clamp(lo, hi).clone().requires_grad_(True)
+    ridx = region_point_index(hand, init.target_regions)
+    params = [{"params": [pos], "lr": cfg.lr_pos}, {"params": [rot], "lr": cfg.lr_rot}]
+    if qa.shape[1]:
+        params.append({"params": [qa], "lr": cfg.lr_joint})
+    opt = torch.optim.Adam(params)
+    base_lr = [g["lr"] for g in opt.param_groups]
+    n_ramp = max(1, int(round(cfg.pen_ramp * cfg.steps)))
+
+    def full_q(qa_: torch.Tensor) -> torch.Tensor:
+        if not active.any():
+            return q0
+        q = q0.clone()
+        q[:, active] = qa_
+        return q
+
+    for step in range(cfg.steps):
+        frac = step / max(1, cfg.steps - 1)
+        scale = cfg.lr_final + (1 - cfg.lr_final) * 0.5 * (1 + math.cos(math.pi * frac))
+        for g, lr in zip(opt.param_groups, base_lr):
+            g["lr"] = lr * scale
+        pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
+        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k)
+        loss = _total(terms, cfg.weights, pen_scale).sum()
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        with torch.no_grad():
+            qa.copy_(torch.maximum(torch.minimum(qa, hi), lo))
+
+    with torch.no_grad():
+        R = rot6d_to_matrix(rot)
+        q = full_q(qa)
+        terms = grasp_energies(hand, geom, pos, R, q, init, cfg.weights, ridx)
+        terms = {k: v.detach() for k, v in terms.items()}
+        terms["total"] = _total(terms, cfg.weights)
+        st = hand.forward(pos, R, q, with_surface=True)
+        terms["pen_depth"] = penetration_hand_into_object(st, geom.sdf, reduce="max")
+        terms["pen_obj_depth"] = (penetration_object_into_hand(st, hand, geom.points, reduce="max")
+                                  if len(geom.points) else torch.zeros(B, dtype=dt, device=dev))
+    return OptimResult(pos.detach().clone(), R.detach().clone(), q.detach().clone(), terms, init)

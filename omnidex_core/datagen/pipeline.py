@@ -1,0 +1,312 @@
+"""DataGen jobs: work units, one unit's generation, and running a job locally or on Ray, resumably.
+
+A job = hand x objects x grasp types x ``per_type`` grasps, split into work units of at most ``batch`` grasps
+(object x type x batch index). Each unit is generated from its own seed (derived from the job seed and the unit
+key), so any worker produces the same grasps for the same unit, and a re-run skips units already in the dataset:
+nothing is lost or duplicated. A unit's grasps are written first, then its validation results; a unit whose
+validation is missing (a crash in between) is validated on the next run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validation_table
+from ..dataset.store import DatasetStore
+from ..errors import OmniDexError
+
+__all__ = ["GenerateConfig", "WorkUnit", "plan_units", "generate_unit", "run_generate", "unit_seed", "METHODS"]
+
+#: The four rows of the paper's dataset table: the DexGraspNet-style baseline, + Tax-DFCSampler, + AC-Sampler,
+#: and ours (both samplers with the semantic optimiser).
+METHODS = ("dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex")
+#: Units that could not be generated, with the error (their grasps unit is written empty, so it is not retried).
+FAILURES_TABLE = "failures"
+
+
+class GenerateConfig(BaseModel):
+    """Everything that defines a generation job (stored in the dataset manifest; a resume must match it)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    hand: str = "leap"
+    objects: list[str]
+    types: list[int] = Field(description="Feix ids")
+    per_type: int = Field(8, ge=1, description="grasps per (object, grasp type)")
+    batch: int = Field(8, ge=1, description="grasps per work unit")
+    seed: int = Field(0, ge=0)
+    method: Literal["dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex"] = "omnidex"
+    sim: str | None = Field("mujoco", description="validate every grasp in this simulator (None = do not)")
+    protocol: str = "fc"
+    sampler: dict[str, Any] = Field(default_factory=dict, description="Tax-DFCSampler / AC-Sampler settings")
+    optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
+
+
+@dataclass(frozen=True)
+class WorkUnit:
+    key: str
+    object: str
+    feix_id: int
+    index: int  # batch index within (object, type)
+    size: int  # grasps in this unit
+
+
+def unit_key(obj: str, feix_id: int, index: int) -> str:
+    return f"{obj}|t{feix_id:02d}|b{index:03d}"
+
+
+def unit_seed(job_seed: int, key: str) -> int:
+    """A per-unit seed: the same for the same job seed and unit, independent of scheduling."""
+    digest = hashlib.sha256(f"{job_seed}:{key}".encode()).digest()
+    return int.from_bytes(digest[:8], "little") & 0x7FFF_FFFF_FFFF_FFFF
+
+
+def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], bool] | None = None
+               ) -> tuple[list[WorkUnit], list[tuple[str, int, str]]]:
+    """All work units of a job, and the (object, type, reason) pairs skipped as infeasible."""
+    units, skipped = [], []
+    n_batches = math.ceil(cfg.per_type / cfg.batch)
+    for obj in cfg.objects:
+        for t in cfg.types:
+            if feasible is not None:
+                reason = feasible(obj, t)
+                if reason:
+                    skipped.append((obj, t, reason))
+                    continue
+            for b in range(n_batches):
+                size = min(cfg.batch, cfg.per_type - b * cfg.batch)
+                units.append(WorkUnit(unit_key(obj, t, b), obj, t, b, size))
+    return units, skipped
+
+
+class UnitResult(BaseModel):
+    model_config = ConfigDict(arbitrary_types_allowed=True)
+
+    key: str
+    grasps: list[dict[str, Any]]
+    validation: list[dict[str, Any]] | None = None
+    seconds: dict[str, float] = Field(default_factory=dict)
+    error: str | None = None  # the unit could not be generated (deterministically: a re-run would fail again)
+
+
+_OBJECTS: dict[tuple[str, str], Any] = {}
+
+
+def _object(dataset: str, name: str):
+    """The dataset's object, loaded once per worker (its SDF grid and convex pieces are memoised on it)."""
+    if (dataset, name) not in _OBJECTS:
+        from ..sim.validate import dataset_object
+
+        _OBJECTS[(dataset, name)] = dataset_object(DatasetStore.open(dataset), name)
+    return _OBJECTS[(dataset, name)]
+
+
+def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,
+                timings: dict[str, float]):
+    """Configuration -> contacts -> initial poses -> optimisation, for the job's method. Returns (config, res)."""
+    t = time.perf_counter()
+    if cfg.method == "omnidex":
+        from .initial import sample_starts
+        from .optimize import OptimConfig, optimise
+
+        # f_config + AC-Sampler + Tax-DFCSampler, falling back to the object's other feasible parts
+        config, _, init = sample_starts(hand, asset, gtype, unit.size, rng, contacts=cfg.sampler.get("contacts"),
+                                        initial=cfg.sampler.get("initial"))
+        timings["sample"] = time.perf_counter() - t
+        t = time.perf_counter()
+        res = optimise(hand, asset, init, OptimConfig(**cfg.optim))
+    else:
+        from .baseline import run_baseline
+        from .configuration import f_config
+
+        config = f_config(gtype, hand, asset, rng)
+        timings["sample"] = time.perf_counter() - t
+        t = time.perf_counter()
+        res = run_baseline(hand, asset, config, cfg.method, unit.size, rng, **cfg.optim)
+    timings["optimise"] = time.perf_counter() - t
+    return config, res
+
+
+def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResult:
+    """Generate (and validate, if the job says so) one work unit. Runs in a worker; touches no files."""
+    import torch
+
+    from ..taxonomy import get_grasp_type
+    from .semantics import realised_semantics
+    from .states import derive_states
+
+    torch.set_num_threads(1)
+    seed = unit_seed(cfg.seed, unit.key)
+    rng = np.random.default_rng(seed)
+    torch.manual_seed(seed)
+    from ..plugins import registry
+
+    hand, asset = registry().shared("hands", cfg.hand), _object(dataset, unit.object)
+    gtype = get_grasp_type(unit.feix_id)
+    timings: dict[str, float] = {}
+    try:
+        config, res = _synthesise(cfg, hand, asset, gtype, unit, rng, timings)
+    except OmniDexError as exc:  # e.g. no initial pose passed the collision filter: record it, go on
+        return UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None, seconds=timings,
+                          error=f"{type(exc).__name__}: {exc}")
+    t = time.perf_counter()
+    batch = derive_states(hand, asset, res)
+    sem = realised_semantics(hand, asset, batch)
+    timings["semantics"] = time.perf_counter() - t
+    energies = {k: v.detach().cpu().numpy() for k, v in res.energies.items()}
+    pre, grasp, squeeze = (x.detach().cpu().double().numpy() for x in (batch.pregrasp, batch.grasp, batch.squeeze))
+    intended_links = sorted({link for links in config.contact_links.values() for link in links})
+    records = []
+    for i in range(grasp.shape[0]):
+        fingers = sorted(sem.contact_fingers[i])
+        records.append(GraspRecord(
+            grasp_id=f"{unit.key}/{i}", unit=unit.key, hand=cfg.hand, object=unit.object,
+            object_category=asset.category, object_scale=float(asset.scale),
+            pregrasp_qpos=pre[i].tolist(), grasp_qpos=grasp[i].tolist(), squeeze_qpos=squeeze[i].tolist(),
+            feix_id=gtype.id, feix_name=gtype.name, coarse=str(gtype.coarse), opposition=str(gtype.opposition),
+            intended_fingers=sorted(config.active_fingers), intended_links=intended_links,
+            intended_part=config.part, intended_affordance=config.affordance,
+            contact_links=sorted(sem.contact_links[i]), contact_fingers=fingers, palm_contact=bool(sem.palm_contact[i]),
+            part_contact_counts={k: int(v) for k, v in sem.part_counts[i].items()},
+            affordance_vote=sem.affordance_vote[i],
+            fingers_match=set(config.active_fingers) <= set(fingers),
+            affordance_match=sem.affordance_vote[i] == config.part,
+            energies={k: float(v[i]) for k, v in energies.items()},
+            max_penetration_m=float(sem.max_penetration[i]), method=cfg.method, seed=cfg.seed))
+    out = UnitResult(key=unit.key, grasps=[r.to_row() for r in records], seconds=timings)
+    if cfg.sim:
+        from ..sim.validate import validate_records
+
+        t = time.perf_counter()
+        out.validation = validate_records(records, cfg.sim, cfg.protocol, lambda name: asset)
+        out.seconds["validate"] = time.perf_counter() - t
+    return out
+
+
+def _validate_only(dataset: str, cfg: GenerateConfig, key: str) -> UnitResult:
+    from ..sim.validate import ValidationJob, validate_unit
+
+    return UnitResult(key=key, grasps=[], validation=validate_unit(ValidationJob(dataset, key, cfg.sim,
+                                                                                  cfg.protocol)))
+
+
+@dataclass
+class GenerateRun:
+    units_done: int = 0
+    units_skipped_existing: int = 0
+    failed_units: int = 0
+    grasps: int = 0
+    validated: int = 0
+    infeasible: list[tuple[str, int, str]] | None = None
+    elapsed_s: float = 0.0
+    seconds: dict[str, float] | None = None
+
+
+def _init_worker() -> None:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _execute(tasks: list[tuple[Callable, tuple]], executor: str, workers: int, ray_address: str | None
+             ) -> Iterable[UnitResult]:
+    """Run (fn, args) tasks; yield results as they complete."""
+    if executor == "ray":
+        import ray
+
+        if not ray.is_initialized():
+            ray.init(address=ray_address, num_cpus=None if ray_address else workers, include_dashboard=False,
+                     log_to_driver=False, ignore_reinit_error=True)
+        remote = {fn: ray.remote(num_cpus=1)(fn) for fn, _ in tasks}
+        pending = [remote[fn].remote(*args) for fn, args in tasks]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    elif workers <= 1:
+        for fn, args in tasks:
+            yield fn(*args)
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                 initializer=_init_worker) as pool:
+            futures = [pool.submit(fn, *args) for fn, args in tasks]
+            for fut in as_completed(futures):
+                yield fut.result()
+
+
+def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor: Literal["local", "ray"] = "local",
+                 workers: int = 1, ray_address: str | None = None,
+                 progress: Callable[[int, int], None] | None = None, stack: dict[str, Any] | None = None
+                 ) -> GenerateRun:
+    """Run (or resume) a generation job into dataset ``path``; ``progress(units_done, units_total)``."""
+    from ..objects.source import find_object
+    from ..objects.store import load_object, save_object
+    from ..sim.validate import validation_schema
+    from .configuration import feasible_parts
+    from ..taxonomy import get_grasp_type
+
+    from ..plugins import registry
+
+    store = DatasetStore.create(path, seed=cfg.seed, stack=stack or {"hand": cfg.hand, "sim": cfg.sim},
+                                params=cfg.model_dump(mode="json"))
+    hand = registry().shared("hands", cfg.hand)
+    assets = {}
+    for name in cfg.objects:
+        folder = store.objects_dir / name
+        if not folder.is_dir():
+            save_object(find_object(name), folder)
+        assets[name] = load_object(folder)
+
+    def feasible(obj: str, t: int) -> str:
+        parts = feasible_parts(get_grasp_type(t), assets[obj], hand)
+        return "" if parts else f"no part of {obj} suits grasp type {t}"
+
+    units, skipped = plan_units(cfg, feasible)
+    if not units:
+        raise OmniDexError("nothing to generate: every (object, grasp type) pair is infeasible")
+    keys = [u.key for u in units]
+    store.set_plan(GRASPS_TABLE, keys)
+    vtable = validation_table(cfg.sim, cfg.protocol) if cfg.sim else None
+    if vtable:
+        store.set_plan(vtable, keys)
+    done = store.completed_units(GRASPS_TABLE)
+    vdone = store.completed_units(vtable) if vtable else set()
+    tasks: list[tuple[Callable, tuple]] = []
+    for u in units:
+        if u.key not in done:
+            tasks.append((generate_unit, (str(store.root), cfg, u)))
+        elif vtable and u.key not in vdone:
+            tasks.append((_validate_only, (str(store.root), cfg, u.key)))
+    run = GenerateRun(units_skipped_existing=len(units) - len(tasks), infeasible=skipped, seconds={})
+    t0 = time.perf_counter()
+    if progress:
+        progress(0, len(tasks))
+    for result in _execute(tasks, executor, workers, ray_address):
+        if result.error is not None:
+            store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])
+            run.failed_units += 1
+        if result.grasps or result.error is not None:
+            store.write_unit(GRASPS_TABLE, result.key, result.grasps, schema=grasp_schema())
+            run.grasps += len(result.grasps)
+        if vtable and result.validation is not None:
+            store.write_unit(vtable, result.key, result.validation, schema=validation_schema(cfg.protocol))
+            run.validated += len(result.validation)
+        for k, v in result.seconds.items():
+            run.seconds[k] = run.seconds.get(k, 0.0) + v
+        run.units_done += 1
+        if progress:
+            progress(run.units_done, len(tasks))
+    run.elapsed_s = time.perf_counter() - t0
+    return run

@@ -1,0 +1,134 @@
+"""Realised grasp semantics: the paper's contact semantic map and what each grasp actually touches.
+
+    M_c(p_i) = (l_j, f_k)   if d(p_i, L_jk) < delta
+
+for object surface samples p_i and hand links L_jk (link j of finger k), d = the signed distance of the point to
+the link's collision geometry (boxes / spheres / cylinders exact, meshes by their convex hulls). A point is
+labelled with its closest link within delta; points farther from every link are unlabelled (-1).
+
+    cmap = contact_map(hand, asset, batch)                      # ContactMap: per-point link / finger labels
+    sem = realised_semantics(hand, asset, batch)                # RealisedSemantics per grasp
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from ..hands.geometry import hull_distance_torch, signed_distance_torch
+from .energies import penetration_hand_into_object
+from .states import quat_wxyz_to_rotmat
+from .types import GraspBatch, RealisedSemantics
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..hands import HandModel, HandState
+    from ..objects.asset import ObjectAsset
+
+__all__ = ["DEFAULT_DELTA", "ContactMap", "link_signed_distance", "contact_map", "realised_semantics",
+           "state_from_qpos"]
+
+DEFAULT_DELTA = 0.003  # m: an object point within 3 mm of a link is in contact with it
+
+
+@dataclass
+class ContactMap:
+    """Per object point the hand link and finger in contact (the contact semantic map M_c) for B grasps."""
+
+    points: torch.Tensor  # (N, 3) object surface samples (object frame)
+    part: torch.Tensor  # (N,) long: part index (asset.part_names) of each point
+    link: torch.Tensor  # (B, N) long: index into hand.link_names of the closest link within delta, -1 = none
+    finger: torch.Tensor  # (B, N) long: index into hand.fingers, -1 = palm / no finger / not in contact
+    distance: torch.Tensor  # (B, N) signed distance to the closest link (m, negative inside the hand)
+
+    @property
+    def in_contact(self) -> torch.Tensor:
+        """(B, N) bool."""
+        return self.link >= 0
+
+
+def link_signed_distance(hand: "HandModel", state: "HandState", points: torch.Tensor) -> torch.Tensor:
+    """Signed distance of world points (B, N, 3) to each hand link's collision geometry -> (B, N, L) (inf for a
+    link without collision geometry). ``min`` over the last axis equals ``hand.signed_distance``."""
+    B, N = points.shape[:2]
+    L = len(hand.link_names)
+    out = points.new_full((B, N, L), float("inf"))
+    from ..hands.model import _rigid_inverse
+
+    if len(hand._t_prim_kind):
+        Tinv = hand._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, hand._t_prim_link])
+        d = signed_distance_torch(points, Tinv, hand._t_prim_kind, hand._t_prim_params)
+        out = out.scatter_reduce(2, hand._t_prim_link.expand(B, N, -1), d, "amin")
+    if len(hand._t_hull_link):
+        Tinv = hand._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, hand._t_hull_link])
+        d = hull_distance_torch(points, Tinv, hand._t_hull_planes)
+        out = out.scatter_reduce(2, hand._t_hull_link.expand(B, N, -1), d, "amin")
+    return out
+
+
+def state_from_qpos(hand: "HandModel", qpos: torch.Tensor, with_surface: bool = True) -> "HandState":
+    """Hand state of benchmark qpos (B, 7 + n_dof) (wrist xyz, quaternion wxyz, joints)."""
+    qpos = qpos.to(hand.device, hand.dtype)
+    return hand.forward(qpos[:, :3], quat_wxyz_to_rotmat(qpos[:, 3:7]), qpos[:, 7:], with_surface=with_surface)
+
+
+def _finger_of_link(hand: "HandModel") -> torch.Tensor:
+    table = torch.full((len(hand.link_names),), -1, dtype=torch.long)
+    for fi, f in enumerate(hand.fingers):
+        for ln in hand.meta.finger_links[f]:
+            table[hand.link_names.index(ln)] = fi
+    return table.to(hand.device)
+
+
+@torch.no_grad()
+def contact_map(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatch | torch.Tensor,
+                delta: float = DEFAULT_DELTA, n_points: int = 2048, seed: int = 0) -> ContactMap:
+    """Contact semantic map of the grasp states (``batch.grasp``, or a qpos tensor (B, 7 + n_dof)) on
+    ``n_points`` object surface samples (deterministic for a given seed)."""
+    qpos = batch.grasp if isinstance(batch, GraspBatch) else batch
+    s = asset.sample_surface(n_points, seed=seed)
+    pts = torch.as_tensor(s.points, dtype=hand.dtype, device=hand.device)
+    st = state_from_qpos(hand, qpos, with_surface=False)
+    B = qpos.shape[0]
+    d = link_signed_distance(hand, st, pts[None].expand(B, -1, -1))
+    dmin, link = d.min(-1)
+    link = torch.where(dmin < delta, link, torch.full_like(link, -1))
+    finger = torch.where(link >= 0, _finger_of_link(hand)[link.clamp_min(0)], torch.full_like(link, -1))
+    return ContactMap(pts, torch.as_tensor(s.labels, dtype=torch.long, device=hand.device), link, finger, dmin)
+
+
+@torch.no_grad()
+def realised_semantics(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatch | torch.Tensor,
+                       delta: float = DEFAULT_DELTA, n_points: int = 2048, seed: int = 0) -> RealisedSemantics:
+    """What each grasp state touches: links and fingers in contact, palm contact, in-contact points per part,
+    affordance vote (part with the most in-contact points, "" when none) and the deepest interpenetration
+    (max of object samples inside the hand and hand surface samples inside the object, m)."""
+    cm = contact_map(hand, asset, batch, delta, n_points, seed)
+    qpos = batch.grasp if isinstance(batch, GraspBatch) else batch
+    B, L = cm.link.shape[0], len(hand.link_names)
+    onehot = torch.zeros(B, L + 1, dtype=torch.long, device=cm.link.device)
+    onehot.scatter_add_(1, cm.link + 1, torch.ones_like(cm.link))
+    link_hit = (onehot[:, 1:] > 0).cpu().numpy()
+    P = len(asset.parts)
+    part_idx = torch.where(cm.in_contact, cm.part[None].expand(B, -1), torch.full_like(cm.link, P))
+    counts = torch.zeros(B, P + 1, dtype=torch.long, device=cm.link.device)
+    counts.scatter_add_(1, part_idx, torch.ones_like(part_idx))
+    counts = counts[:, :P].cpu().numpy()
+    finger_of = _finger_of_link(hand).cpu().numpy()
+    palm = hand.meta.palm_link
+    names = asset.part_names
+    links, fingers, palms, parts, votes = [], [], [], [], []
+    for b in range(B):
+        hit = np.nonzero(link_hit[b])[0]
+        links.append([hand.link_names[i] for i in hit])
+        fs = {int(finger_of[i]) for i in hit if finger_of[i] >= 0}
+        fingers.append([f for fi, f in enumerate(hand.fingers) if fi in fs])
+        palms.append(palm in links[-1])
+        parts.append({names[p]: int(counts[b, p]) for p in range(P) if counts[b, p] > 0})
+        votes.append(names[int(counts[b].argmax())] if counts[b].sum() > 0 else "")
+    st = state_from_qpos(hand, qpos, with_surface=True)
+    pen_hand = penetration_hand_into_object(st, asset.sdf(device=hand.device), reduce="max")
+    pen_obj = torch.relu(-cm.distance).amax(-1)
+    return RealisedSemantics(links, fingers, palms, parts, votes, torch.maximum(pen_hand, pen_obj))

@@ -1,0 +1,207 @@
+"""Derive the three hand states a validator needs (pregrasp, grasp, squeeze) from optimised grasps.
+
+* grasp: the optimised pose.
+* squeeze (``squeeze_mode="force"``, default): joint targets that make the PD controller press every designated
+  contact into the object with a force along the inward object normal: ``f_k = -F_k n_k``, magnitudes F_k around
+  ``squeeze_force`` re-balanced so that the net force and torque of the contact forces vanish (regularised least
+  squares, F_k >= 0.3 F), joint torques ``tau = sum_k J_k^T f_k`` (contact Jacobian from torch autograd), and
+  ``q_squeeze = q + tau / kp`` with the hand's PD stiffness: the fingers stop on the surface and press with f.
+  ``squeeze_mode="depth"``: the contacts pushed ``squeeze_depth`` into the object along the normal by one
+  damped-least-squares step, ``dq = J^T (J J^T + lambda I)^-1 dx`` (unbalanced forces can push light objects away).
+* pregrasp: the contacts moved ``pregrasp_open`` out of the object along the normal by the same DLS step (fingers
+  opened) and the wrist backed off along the palm normal by ``backoff``; where that still touches the object or
+  makes fingers collide, the search opens the active fingers further towards the hand's "open" pose (1/4, 1/2,
+  all the way) and backs off in steps of ``backoff`` up to ``max_backoff``, keeping the first clear candidate.
+
+qpos layout (the benchmark's): wrist xyz, wrist quaternion wxyz, joints in ``hand.joint_names`` order.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+import torch
+from pydantic import BaseModel, ConfigDict, Field
+
+from .energies import object_sdf, penetration_hand_into_object, region_contacts, region_point_index
+from .types import GraspBatch, OptimResult
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..hands import HandModel
+    from ..objects.asset import ObjectAsset
+
+__all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",
+           "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze"]
+
+
+class StatesConfig(BaseModel):
+    """How far pregrasp and squeeze move from the grasp."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    squeeze_mode: Literal["force", "depth"] = "force"
+    squeeze_force: float = Field(3.0, ge=0, description="mean contact force of the squeeze (N), force mode")
+    squeeze_depth: float = Field(0.015, ge=0, description="contacts pushed this far into the object (m), depth mode")
+    pregrasp_open: float = Field(0.015, ge=0, description="contacts moved this far out of the object (m)")
+    backoff: float = Field(0.005, ge=0, description="wrist back-off along the palm normal (m), also the increment")
+    max_backoff: float = Field(0.05, ge=0)
+    damping: float = Field(1e-4, gt=0, description="DLS damping lambda (m^2)")
+    sdf_resolution: int = Field(96, ge=8)
+
+
+def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices (B, 3, 3) -> unit quaternions (B, 4) w, x, y, z with w >= 0 (batched, no branches)."""
+    m = R
+    t = torch.stack([1 + m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2], 1 + m[:, 0, 0] - m[:, 1, 1] - m[:, 2, 2],
+                     1 - m[:, 0, 0] + m[:, 1, 1] - m[:, 2, 2], 1 - m[:, 0, 0] - m[:, 1, 1] + m[:, 2, 2]], 1)
+    k = t.argmax(1)
+    cands = torch.stack([
+        torch.stack([t[:, 0], m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], 1),
+        torch.stack([m[:, 2, 1] - m[:, 1, 2], t[:, 1], m[:, 0, 1] + m[:, 1, 0], m[:, 0, 2] + m[:, 2, 0]], 1),
+        torch.stack([m[:, 0, 2] - m[:, 2, 0], m[:, 0, 1] + m[:, 1, 0], t[:, 2], m[:, 1, 2] + m[:, 2, 1]], 1),
+        torch.stack([m[:, 1, 0] - m[:, 0, 1], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1], t[:, 3]], 1),
+    ], 1)  # (B, 4 candidates, 4)
+    q = cands[torch.arange(len(k)), k]
+    q = torch.nn.functional.normalize(q, dim=-1)
+    return torch.where(q[:, :1] < 0, -q, q)
+
+
+def quat_wxyz_to_rotmat(q: torch.Tensor) -> torch.Tensor:
+    """Quaternions (B, 4) w, x, y, z -> rotation matrices (B, 3, 3)."""
+    w, x, y, z = torch.nn.functional.normalize(q, dim=-1).unbind(-1)
+    return torch.stack([
+        torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        torch.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        torch.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
+
+
+def to_qpos(wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor) -> torch.Tensor:
+    """(B, 3), (B, 3, 3), (B, n_dof) -> (B, 7 + n_dof) benchmark qpos."""
+    return torch.cat([wrist_pos, rotmat_to_quat_wxyz(wrist_rot), q], -1)
+
+
+def contact_jacobian(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                     contact_index: torch.Tensor, active: torch.Tensor) -> torch.Tensor:
+    """d contact_points[contact_index] / d q[active]: (B, 3K, A) (torch autograd, vectorised over the batch)."""
+    B, K = contact_index.shape
+    act = active.nonzero()[:, 0]
+    gidx = contact_index[..., None].expand(B, K, 3)
+
+    def points(qa: torch.Tensor) -> torch.Tensor:
+        qq = q.detach().clone()
+        qq[:, act] = qa
+        st = hand.forward(wrist_pos, wrist_rot, qq, with_surface=False)
+        return st.contact_points.gather(1, gidx).sum(0)  # (K, 3): samples are independent
+
+    with torch.enable_grad():
+        J = torch.autograd.functional.jacobian(points, q[:, act].detach(), vectorize=True)  # (K, 3, B, A)
+    return J.permute(2, 0, 1, 3).reshape(B, 3 * K, len(act))
+
+
+def contact_step(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                 contact_index: torch.Tensor, dx: torch.Tensor, active: torch.Tensor, damping: float = 1e-4
+                 ) -> torch.Tensor:
+    """One damped-least-squares step of the active joints moving contact points ``contact_index`` (B, K) of
+    ``HandState.contact_points`` by ``dx`` (B, K, 3); returns the new joints (B, n_dof), clamped to the limits."""
+    B, K = contact_index.shape
+    act = active.nonzero()[:, 0]
+    if len(act) == 0 or K == 0:
+        return q.clone()
+    J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)
+    JJt = J @ J.transpose(1, 2) + damping * torch.eye(3 * K, dtype=q.dtype, device=q.device)
+    dqa = (J.transpose(1, 2) @ torch.linalg.solve(JJt, dx.reshape(B, 3 * K, 1)))[..., 0]
+    out = q.detach().clone()
+    out[:, act] = out[:, act] + dqa
+    return hand.clamp(out)
+
+
+def balanced_forces(points: torch.Tensor, normals: torch.Tensor, mean_force: float, reg: float = 0.1,
+                    length: float = 0.05) -> torch.Tensor:
+    """Contact force magnitudes (B, K) around ``mean_force`` whose inward forces ``-F_k n_k`` best cancel in net
+    force and torque (torque about the contacts' mean, divided by ``length``): F = F0 (1 + d) with
+    d = argmin |W (1 + d)|^2 + reg |d|^2, clamped to [0.3, 3] F0."""
+    B, K, _ = points.shape
+    rel = (points - points.mean(1, keepdim=True)) / length
+    W = torch.cat([normals, torch.linalg.cross(rel, normals, dim=-1)], -1).transpose(1, 2)  # (B, 6, K)
+    M = W.transpose(1, 2) @ W
+    ones = torch.ones(B, K, 1, dtype=points.dtype, device=points.device)
+    d = -torch.linalg.solve(M + reg * torch.eye(K, dtype=points.dtype, device=points.device), M @ ones)[..., 0]
+    return mean_force * (1 + d).clamp(0.3, 3.0)
+
+
+def force_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                  contact_index: torch.Tensor, points: torch.Tensor, normals: torch.Tensor, active: torch.Tensor,
+                  mean_force: float) -> torch.Tensor:
+    """Joint targets (B, n_dof) under which PD control presses the contacts with balanced inward forces."""
+    act = active.nonzero()[:, 0]
+    if len(act) == 0 or contact_index.shape[1] == 0:
+        return q.clone()
+    J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)  # (B, 3K, A)
+    F = balanced_forces(points, normals, mean_force)
+    f = -(F[..., None] * normals)  # force the hand applies on the object (inward)
+    tau = (J.transpose(1, 2) @ f.reshape(f.shape[0], -1, 1))[..., 0]  # (B, A)
+    kp = torch.tensor([hand.annotation.gains_for(hand.joint_names[j]).kp for j in act.tolist()],
+                      dtype=q.dtype, device=q.device)
+    out = q.detach().clone()
+    out[:, act] = out[:, act] + tau / kp
+    return hand.clamp(out)
+
+
+@torch.no_grad()
+def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg: StatesConfig | None = None
+                  ) -> GraspBatch:
+    """Pregrasp, grasp and squeeze qpos (B, 7 + n_dof) for optimised grasps (``res.init`` must be set: its
+    target regions / points pick the contacts and its ``active_joints`` the joints that move)."""
+    cfg = cfg or StatesConfig()
+    init = res.init
+    if init is None:
+        raise ValueError("derive_states needs OptimResult.init (the InitialPoses the grasps were optimised from)")
+    sdf = asset.sdf(resolution=cfg.sdf_resolution, device=hand.device)
+    pos, R, q = res.wrist_pos, res.wrist_rot, res.q
+    active = init.active_joints.to(hand.device).bool()
+    st = hand.forward(pos, R, q, with_surface=True)
+    if len(init.target_regions):
+        c = region_contacts(st, region_point_index(hand, init.target_regions), init.target_points)
+        _, n_obj = object_sdf(sdf, c.points)  # outward object normals at the contacts
+        if cfg.squeeze_mode == "force":
+            q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force)
+        else:
+            q_sq = contact_step(hand, pos, R, q, c.index, -cfg.squeeze_depth * n_obj, active, cfg.damping)
+        q_pre = contact_step(hand, pos, R, q, c.index, cfg.pregrasp_open * n_obj, active, cfg.damping)
+    else:
+        q_sq, q_pre = q.clone(), q.clone()
+
+    # Pregrasp search: the smallest change (opening blended towards the open pose, then wrist back-off) whose
+    # hand is clear of the object (no deeper than the grasp, at most 0.1 mm) and adds no self-penetration.
+    spen_grasp = hand.self_penetration(st)
+    pen_grasp = penetration_hand_into_object(st, sdf, reduce="max")
+    limit = torch.minimum(pen_grasp, torch.full_like(pen_grasp, 1e-4))
+    q_open = hand.pose("open") if "open" in hand.meta.pose_names else q_pre[0]
+    q_open = torch.where(active, q_open, q[0])  # only active joints open
+    normal = hand.palm_frame(st)[1]  # palm normal (towards the grasped object)
+    B = q.shape[0]
+    best_pos, best_q = pos - cfg.backoff * normal, q_pre.clone()
+    best_cost = torch.full((B,), float("inf"), dtype=q.dtype, device=q.device)
+    backs = [cfg.backoff * k for k in range(1, int(cfg.max_backoff / cfg.backoff) + 1)] if cfg.backoff > 0 else [0.0]
+    found = torch.zeros(B, dtype=torch.bool, device=q.device)
+    for blend in (0.0, 0.25, 0.5, 1.0):
+        cand_q = hand.clamp(q_pre + blend * (q_open - q_pre))
+        cand_q = torch.where(active, cand_q, q)
+        spen_ok = hand.self_penetration(hand.forward(pos, R, cand_q, with_surface=False)) <= spen_grasp + 1e-4
+        for back in backs:
+            cand_pos = pos - back * normal
+            pen = penetration_hand_into_object(hand.forward(cand_pos, R, cand_q, with_surface=True), sdf,
+                                               reduce="max")
+            ok = spen_ok & (pen <= limit) & ~found
+            best_pos[ok], best_q[ok] = cand_pos[ok], cand_q[ok]
+            found |= ok
+            # fallback for grasps where nothing is clear: the least penetrating candidate
+            worse = ~found & (pen < best_cost)
+            best_cost = torch.where(worse, pen, best_cost)
+            best_pos[worse], best_q[worse] = cand_pos[worse], cand_q[worse]
+            if found.all():
+                break
+        if found.all():
+            break
+    q_pre, pre_pos = best_q, best_pos
+    return GraspBatch(to_qpos(pre_pos, R, q_pre), to_qpos(pos, R, q), to_qpos(pos, R, q_sq))

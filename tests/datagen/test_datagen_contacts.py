@@ -1,0 +1,65 @@
+"""AC-Sampler: primary contact pairs on the requested part, opposed, within the separation window."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+import trimesh
+
+from omnidex_core.datagen.configuration import f_config
+from omnidex_core.datagen.contacts import NoContactsError, sample_primary_contacts
+
+from sampler_scenes import hand, obj
+
+
+def _face_labels_at(asset, points: np.ndarray) -> np.ndarray:
+    _, _, tri = trimesh.proximity.closest_point(asset.mesh, points)
+    return asset.face_labels[tri]
+
+
+@pytest.mark.parametrize("object_name,type_id,part", [("mug_000", 9, "handle"), ("mug_000", 3, "handle"),
+                                                      ("bottle_000", 9, "cap"), ("bottle_000", 1, "body")])
+def test_contacts_lie_on_the_requested_part_opposed_and_within_the_window(object_name, type_id, part):
+    asset = obj(object_name)
+    cfg = f_config(type_id, hand("leap"), asset, np.random.default_rng(0), part=part)
+    pc = sample_primary_contacts(asset, cfg, 48, np.random.default_rng(1), dfc_threshold=0.1)
+    assert pc.points.shape == (48, 2, 3) and pc.normals.shape == (48, 2, 3) and pc.dfc.shape == (48,)
+    assert pc.part == part
+    labels = _face_labels_at(asset, pc.points.reshape(-1, 3).double().numpy())
+    assert (labels == asset.part_index(part)).all()
+    # on the surface
+    d = trimesh.proximity.closest_point(asset.mesh, pc.points.reshape(-1, 3).double().numpy())[1]
+    assert d.max() < 1e-5
+    lo, hi = cfg.extra["separation_m"]
+    sep = (pc.points[:, 1] - pc.points[:, 0]).norm(dim=-1)
+    assert float(sep.min()) >= lo - 1e-6 and float(sep.max()) <= hi + 1e-6
+    assert float(pc.dfc.max()) < 0.1  # every kept pair passed the DFC check
+    assert float((pc.normals[:, 0] * pc.normals[:, 1]).sum(-1).max()) < -0.9  # roughly opposed normals
+    assert pc.stats["acceptance"] > 0.2
+
+
+def test_the_dfc_filter_prefers_antipodal_pairs():
+    asset = obj("bottle_000")
+    cfg = f_config(1, hand("leap"), asset, np.random.default_rng(0), part="body")
+    loose = sample_primary_contacts(asset, cfg, 64, np.random.default_rng(2), dfc_threshold=10.0, cone_deg=40)
+    tight = sample_primary_contacts(asset, cfg, 64, np.random.default_rng(2), dfc_threshold=0.02, cone_deg=40)
+    assert float(tight.dfc.max()) < 0.02
+    assert float(loose.dfc.mean()) > 3 * float(tight.dfc.mean())
+
+
+def test_contacts_are_deterministic_given_the_seed():
+    asset = obj("mug_000")
+    cfg = f_config(9, hand("leap"), asset, np.random.default_rng(0), part="body")
+    a = sample_primary_contacts(asset, cfg, 16, np.random.default_rng(5))
+    b = sample_primary_contacts(asset, cfg, 16, np.random.default_rng(5))
+    c = sample_primary_contacts(asset, cfg, 16, np.random.default_rng(6))
+    assert torch.equal(a.points, b.points) and torch.equal(a.dfc, b.dfc)
+    assert not torch.equal(a.points, c.points)
+
+
+def test_no_admissible_separation_is_a_clear_error():
+    asset = obj("bottle_000")
+    cfg = f_config(9, hand("leap"), asset, np.random.default_rng(0), part="cap")
+    with pytest.raises(NoContactsError, match="cap"):
+        sample_primary_contacts(asset, cfg, 8, np.random.default_rng(0), separation=(0.5, 0.6), max_rounds=1)

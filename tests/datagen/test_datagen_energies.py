@@ -1,0 +1,101 @@
+"""Energy terms of the DataGen optimiser: penetration signs, joint-limit hinge, alignment at its target, finite
+values and gradients (also for the DexGraspNet baseline energy)."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from optim_scenes import box_asset, make_leap, pinch_init
+
+from omnidex_core.datagen.energies import (EnergyWeights, contact_alignment, dexgraspnet_energy, joint_limits,
+                                           penetration_hand_into_object, penetration_object_into_hand,
+                                           region_point_index, self_penetration, weighted_sum)
+from omnidex_core.datagen.optimize import grasp_energies, object_geometry
+
+
+@pytest.fixture(scope="module")
+def leap():
+    return make_leap()
+
+
+@pytest.fixture(scope="module")
+def box():
+    return box_asset()
+
+
+@pytest.fixture(scope="module")
+def geom(box):
+    return object_geometry(box, 256)
+
+
+def _palm_at(leap, offset):
+    q = leap.pose("open")[None]
+    palm = leap.palm_frame(leap.forward(None, None, q))[0]
+    return leap.forward(-palm + torch.tensor([offset]), None, q)
+
+
+def test_hand_inside_object_penetrates_and_far_hand_does_not(leap, geom):
+    inside, far = _palm_at(leap, [0.0, 0.0, 0.0]), _palm_at(leap, [0.0, 0.0, 0.5])
+    assert penetration_hand_into_object(inside, geom.sdf, reduce="max").item() > 0.005
+    assert penetration_hand_into_object(inside, geom.sdf, k=64).item() > 0.01
+    assert penetration_object_into_hand(inside, leap, geom.points).item() > 0.01
+    assert penetration_object_into_hand(inside, leap, geom.points, k=32).item() > 0.01
+    assert penetration_hand_into_object(far, geom.sdf).item() == 0.0
+    assert penetration_object_into_hand(far, leap, geom.points, k=32).item() == 0.0
+
+
+def test_topk_penetration_matches_the_full_sum_when_few_points_penetrate(leap, geom):
+    st = _palm_at(leap, [0.0, 0.0, 0.028])  # palm just dipping into the box top
+    full = penetration_hand_into_object(st, geom.sdf)
+    assert full.item() > 0
+    assert torch.allclose(penetration_hand_into_object(st, geom.sdf, k=256), full)
+
+
+def test_joint_limit_hinge(leap):
+    mid = (leap.lower + leap.upper)[None] / 2
+    assert joint_limits(mid, leap).item() == 0.0
+    q = mid.clone()
+    q[0, 0] = leap.upper[0] + 0.1
+    q[0, 1] = leap.lower[1] - 0.2
+    assert joint_limits(q, leap).item() == pytest.approx(0.3, abs=1e-5)
+    assert self_penetration(leap.forward(None, None, leap.pose("open")[None]), leap).item() == 0.0
+
+
+def test_alignment_is_zero_at_the_target_and_grows_away(leap, geom):
+    st = leap.forward(None, None, leap.pose("pad_pregrasp")[None])
+    r = leap.meta.regions[0]
+    ridx = region_point_index(leap, [0])
+    target = st.contact_points[:, r.start + 2][:, None]  # (1, 1, 3)
+    al = contact_alignment(st, ridx, target, geom.sdf)
+    assert al.align.item() < 1e-4 and al.contacts.index.item() == r.start + 2
+    far = contact_alignment(st, ridx, target + torch.tensor([0.0, 0.0, 0.05]), geom.sdf)
+    assert far.align.item() > 0.03
+
+
+def test_energies_and_gradients_are_finite(leap, box, geom):
+    init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=4, noise=0.01)
+    pos = init.wrist_pos.clone().requires_grad_(True)
+    q = init.q.clone().requires_grad_(True)
+    terms = grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights(), pen_k=128, pen_obj_k=32)
+    assert set(terms) == {"align", "touch", "normal", "dfc", "pen", "pen_obj", "spen", "joints"}
+    total = weighted_sum(terms, EnergyWeights())
+    assert total.shape == (4,) and torch.isfinite(total).all()
+    total.sum().backward()
+    assert torch.isfinite(pos.grad).all() and torch.isfinite(q.grad).all() and pos.grad.abs().sum() > 0
+
+    q2 = init.q.clone().requires_grad_(True)
+    st = leap.forward(init.wrist_pos, init.wrist_rot, q2)
+    idx = torch.randint(0, st.contact_points.shape[1], (4, 4), generator=torch.Generator().manual_seed(0))
+    e, parts = dexgraspnet_energy(st, leap, idx, geom.sdf, geom.points)
+    assert set(parts) == {"fc", "dis", "pen", "spen", "joints"}
+    assert e.shape == (4,) and torch.isfinite(e).all()
+    e.sum().backward()
+    assert torch.isfinite(q2.grad).all()
+
+
+def test_zero_weight_switches_a_term_off(leap, box, geom):
+    init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=2)
+    w = EnergyWeights(pen_obj=0.0, dfc=0.0)
+    terms = grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, w)
+    assert "pen_obj" not in terms and "dfc" not in terms and "pen" in terms

@@ -1,0 +1,113 @@
+"""The DataGen optimiser and the derived states: energy goes down, contacts touch without penetrating, only
+active joints move, pregrasp is clear of the object, squeeze is closed further, and optimised grasps HOLD in
+MuJoCo under the fc protocol (one scene on a test box, one on a built-in object)."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from optim_scenes import box_asset, make_leap, pinch_init
+
+from omnidex_core.datagen.energies import (object_sdf, penetration_hand_into_object, region_contacts,
+                                           region_point_index)
+from omnidex_core.datagen.optimize import OptimConfig, grasp_energies, object_geometry, optimise
+from omnidex_core.datagen.semantics import state_from_qpos
+from omnidex_core.datagen.states import derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
+from omnidex_core.hands.rotation import rot6d_to_matrix
+from omnidex_core.plugins import registry
+
+
+@pytest.fixture(scope="module")
+def leap():
+    return make_leap()
+
+
+@pytest.fixture(scope="module")
+def box():
+    return box_asset()
+
+
+@pytest.fixture(scope="module")
+def box_run(leap, box):
+    init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=6, noise=0.01, seed=1)
+    geom = object_geometry(box)
+    res = optimise(leap, box, init, OptimConfig(), geom)
+    return init, geom, res, derive_states(leap, box, res)
+
+
+def test_optimisation_lowers_energy_and_touches_without_penetrating(leap, box_run):
+    init, geom, res, _ = box_run
+    cfg = OptimConfig()
+    before = grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, cfg.weights)
+    total0 = sum(cfg.weights.model_dump()[k] * v for k, v in before.items())
+    e = res.energies
+    assert (e["total"] < total0).all()
+    assert e["pen_depth"].max().item() < 1e-3 and e["pen_obj_depth"].max().item() < 1e-3
+    assert (e["touch"] / len(init.target_regions)).mean().item() < 2e-3  # contacts on the surface (mean < 2 mm)
+    assert (e["align"] / len(init.target_regions)).mean().item() < 1e-2  # ... near their targets
+    assert set(e) >= {"align", "touch", "normal", "dfc", "pen", "pen_obj", "spen", "joints", "total"}
+
+
+def test_only_active_joints_move_and_limits_hold(leap, box_run):
+    init, _, res, _ = box_run
+    fixed = ~init.active_joints
+    assert torch.equal(res.q[:, fixed], init.q[:, fixed])
+    assert not torch.allclose(res.q[:, init.active_joints], init.q[:, init.active_joints])
+    assert (res.q >= leap.lower - 1e-6).all() and (res.q <= leap.upper + 1e-6).all()
+    assert torch.allclose(res.wrist_rot @ res.wrist_rot.transpose(1, 2), torch.eye(3).expand(6, 3, 3), atol=1e-5)
+
+
+def test_quaternion_round_trip():
+    R = rot6d_to_matrix(torch.randn(32, 6, generator=torch.Generator().manual_seed(0)))
+    q = rotmat_to_quat_wxyz(R)
+    assert (q[:, 0] >= 0).all() and torch.allclose(q.norm(dim=-1), torch.ones(32), atol=1e-6)
+    assert torch.allclose(quat_wxyz_to_rotmat(q), R, atol=1e-5)
+
+
+def test_pregrasp_is_clear_and_squeeze_is_closed_further(leap, box, box_run):
+    init, geom, res, batch = box_run
+    assert batch.grasp.shape == (6, 7 + leap.n_dof)
+    assert torch.allclose(batch.grasp[:, :3], res.wrist_pos) and torch.allclose(batch.grasp[:, 7:], res.q)
+    pen = {n: penetration_hand_into_object(state_from_qpos(leap, getattr(batch, n)), geom.sdf, reduce="max")
+           for n in ("pregrasp", "grasp", "squeeze")}
+    assert (pen["pregrasp"] <= pen["grasp"]).all() and pen["pregrasp"].max().item() < 1e-4
+    ridx = region_point_index(leap, init.target_regions)
+
+    def contact_sdf(qpos):
+        c = region_contacts(state_from_qpos(leap, qpos), ridx, init.target_points)
+        return object_sdf(geom.sdf, c.points)[0]
+
+    assert (contact_sdf(batch.squeeze) < contact_sdf(batch.grasp) - 0.005).all()  # pushed into the object
+    assert (contact_sdf(batch.pregrasp) > contact_sdf(batch.grasp) + 0.005).all()  # opened away from it
+
+
+def _fc_successes(hand, asset, batch, pieces):
+    from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol
+
+    proto = get_protocol("fc")
+    scene = SimScene(hand, asset.name, pieces, proto.physics)
+    ok = []
+    with registry().create("sims", "mujoco") as backend:
+        backend.load(scene)
+        for i in range(batch.grasp.shape[0]):
+            states = GraspStates(*(HandPose.from_qpos(x[i].numpy()) for x in
+                                   (batch.pregrasp, batch.grasp, batch.squeeze)))
+            ok.append(proto.run(backend, scene, states).success)
+    return ok
+
+
+def test_optimised_box_pinches_hold_under_fc(leap, box, box_run):
+    pytest.importorskip("mujoco")
+    ok = _fc_successes(leap, box, box_run[3], [box.mesh])
+    assert sum(ok) >= 5, ok  # observed 6/6
+
+
+def test_optimised_grasp_on_builtin_screwdriver_holds_under_fc(leap):
+    pytest.importorskip("mujoco")
+    asset = registry().create("objects", "builtin").load("screwdriver_001")
+    init = pinch_init(leap, asset, list(asset.center_mass), [0, 1, 0], [0, 0, -1], batch=4, noise=0.005, seed=0)
+    res = optimise(leap, asset, init, OptimConfig())
+    assert res.energies["pen_depth"].max().item() < 1e-3
+    ok = _fc_successes(leap, asset, derive_states(leap, asset, res), asset.convex_pieces())
+    assert sum(ok) >= 3, ok

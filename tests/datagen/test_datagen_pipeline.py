@@ -1,0 +1,149 @@
+"""Generation jobs: planning, determinism, an end-to-end run whose kept grasps hold in MuJoCo, resume after a
+killed run, and the Ray executor on a local cluster."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from omnidex_core.cli.main import app
+from omnidex_core.dataset import GRASPS_TABLE, DatasetStore, GraspRecord, validation_table
+from omnidex_core.datagen.pipeline import GenerateConfig, plan_units, run_generate, unit_seed
+from omnidex_core.plugins import registry
+from omnidex_core.sim import SimScene, get_protocol
+
+runner = CliRunner()
+OBJECT, TYPES = "box_000", [9, 16]  # Palmar Pinch (pad) and Lateral (side) on a small box
+FAST = {"steps": 60}
+
+
+def _cfg(**kw) -> GenerateConfig:
+    base = dict(hand="leap", objects=[OBJECT], types=TYPES, per_type=2, batch=2, seed=3, optim=FAST)
+    base.update(kw)
+    return GenerateConfig(**base)
+
+
+def test_units_cover_the_job_once_and_seeds_are_stable():
+    units, skipped = plan_units(_cfg(per_type=5, batch=2), lambda o, t: "" if t == 9 else "nope")
+    assert [u.key for u in units] == ["box_000|t09|b000", "box_000|t09|b001", "box_000|t09|b002"]
+    assert [u.size for u in units] == [2, 2, 1] and skipped == [("box_000", 16, "nope")]
+    assert unit_seed(3, units[0].key) == unit_seed(3, units[0].key) != unit_seed(4, units[0].key)
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    out = tmp_path_factory.mktemp("gen") / "ds"
+    run = run_generate(out, _cfg())
+    return out, run
+
+
+def test_end_to_end_dataset_and_kept_grasps_hold(generated):
+    out, run = generated
+    store = DatasetStore.open(out)
+    grasps = store.read(GRASPS_TABLE).to_pylist()
+    assert run.grasps == len(grasps) > 0 and len({g["grasp_id"] for g in grasps}) == len(grasps)
+    assert {g["feix_id"] for g in grasps} <= set(TYPES)
+    val = store.read(validation_table("mujoco", "fc")).to_pydict()
+    assert sorted(val["grasp_id"]) == sorted(g["grasp_id"] for g in grasps)
+    kept = [GraspRecord.from_row(g) for g in grasps if dict(zip(val["grasp_id"], val["success"]))[g["grasp_id"]]]
+    assert kept, "no grasp of the end-to-end run held"
+    # Re-check every kept grasp in a fresh simulator from the stored states alone.
+    hand = registry().create("hands", "leap")
+    asset = registry().create("objects", "builtin").load(OBJECT)
+    fc = get_protocol("fc")
+    scene = SimScene(hand, OBJECT, asset.convex_pieces(), fc.physics)
+    with registry().create("sims", "mujoco") as backend:
+        backend.load(scene)
+        for rec in kept:
+            assert fc.run(backend, scene, rec.states()).success, rec.grasp_id
+    for g in grasps:  # intended semantics are recorded for every grasp
+        assert g["intended_fingers"] and g["intended_part"] and g["feix_name"]
+
+
+def test_rerun_skips_finished_units(generated):
+    out, run = generated
+    again = run_generate(out, _cfg())
+    assert again.units_done == 0 and again.units_skipped_existing == run.units_done
+    with pytest.raises(Exception, match="differs"):
+        run_generate(out, _cfg(per_type=3))
+
+
+def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
+    out = tmp_path / "ds"
+    cfg = _cfg(per_type=6, batch=1, sim=None)
+    script = textwrap.dedent(f"""
+        from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
+        run_generate({str(out)!r}, GenerateConfig.model_validate_json({cfg.model_dump_json()!r}))
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            parts = list((out / GRASPS_TABLE).glob("*.parquet")) if (out / GRASPS_TABLE).is_dir() else []
+            if len(parts) >= 2:
+                break
+            time.sleep(0.2)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    store = DatasetStore.open(out)
+    done_before = store.completed_units(GRASPS_TABLE)
+    planned = store.planned_units(GRASPS_TABLE)
+    assert 2 <= len(done_before) < len(planned), "the run was not interrupted mid-job"
+    run = run_generate(out, cfg)
+    assert run.units_done == len(planned) - len(done_before)
+    rows = store.read(GRASPS_TABLE).to_pydict()
+    assert len(rows["grasp_id"]) == len(set(rows["grasp_id"]))
+    assert store.info()["tables"][GRASPS_TABLE]["complete"] is True
+    # Resumed units are the same grasps an uninterrupted run makes (per-unit seeds).
+    clean = tmp_path / "clean"
+    run_generate(clean, cfg)
+    a = {g: q for g, q in zip(rows["grasp_id"], rows["grasp_qpos"])}
+    b = DatasetStore.open(clean).read(GRASPS_TABLE).to_pydict()
+    for g, q in zip(b["grasp_id"], b["grasp_qpos"]):
+        assert np.allclose(a[g], q, atol=1e-6), g
+
+
+def test_ray_executor_matches_local(tmp_path):
+    ray = pytest.importorskip("ray")
+    cfg = _cfg(types=[9], sim=None)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        run_generate(tmp_path / "ray", cfg, executor="ray")
+    finally:
+        ray.shutdown()
+    run_generate(tmp_path / "local", cfg)
+    a = DatasetStore.open(tmp_path / "ray").read(GRASPS_TABLE).to_pydict()
+    b = DatasetStore.open(tmp_path / "local").read(GRASPS_TABLE).to_pydict()
+    assert sorted(a["grasp_id"]) == sorted(b["grasp_id"])
+    qa = dict(zip(a["grasp_id"], a["grasp_qpos"]))
+    for g, q in zip(b["grasp_id"], b["grasp_qpos"]):
+        assert np.allclose(qa[g], q, atol=1e-6)
+
+
+def test_generate_cli_and_metrics(tmp_path, monkeypatch):
+    monkeypatch.delenv("OMNIDEX_CONFIG", raising=False)
+    out = tmp_path / "cli"
+    res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "2",
+                              "--batch", "2", "--out", str(out), "--workers", "1", "--sim", "none", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["grasps"] == 2 and data["units_done"] == 1
+    m = runner.invoke(app, ["metrics", str(out), "--json"])
+    assert m.exit_code == 0, m.output
+    metrics = json.loads(m.stdout)["metrics"]
+    assert metrics["n_grasps"] == 2 and metrics["fingers_match_rate"] is not None
+    bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "6", "--out",
+                              str(tmp_path / "x")])
+    assert bad.exit_code == 2 and "Prismatic 4 Finger" in bad.stderr and "not feasible" in bad.stderr
