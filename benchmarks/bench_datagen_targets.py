@@ -1,0 +1,69 @@
+"""End-to-end DataGen on the built-in library against the issue's targets.
+
+    python benchmarks/bench_datagen_targets.py --hand leap --per-type 2 --workers 2 --out runs/targets-leap
+
+Runs `omnidex generate` (sampling + optimisation + MuJoCo fc validation, every feasible type of the hand) on all
+built-in objects, then prints throughput, the dataset metrics, and each target with PASS/MISS. Resumable: re-run
+the same command to finish an interrupted run (throughput is then only for the units done in this run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+TARGETS = [  # (metric, comparison, threshold, label)
+    ("success_rate", ">=", 0.75, "fc success of optimised grasps (before filtering)"),
+    ("mean_penetration_mm", "<", 1.0, "mean penetration (mm)"),
+    ("kl_type", "<=", 0.05, "KL(type)"),
+    ("kl_affordance", "<=", 0.06, "KL(affordance)"),
+    ("fingers_match_rate_kept", ">=", 0.90, "realised fingers match intended (kept)"),
+    ("affordance_match_rate_kept", ">=", 0.90, "realised affordance matches intended (kept)"),
+]
+
+
+def main() -> None:
+    import torch
+    from rich.console import Console
+
+    from omnidex_core.cli.datagen_cmd import resolve_objects, resolve_types
+    from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
+    from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
+
+    torch.set_num_threads(1)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--hand", default="leap")
+    ap.add_argument("--objects", default="all")
+    ap.add_argument("--types", default="all")
+    ap.add_argument("--per-type", type=int, default=2)
+    ap.add_argument("--batch", type=int, default=8)
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    out = args.out or f"runs/targets-{args.hand}"
+    cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
+                         args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed)
+    t0 = time.perf_counter()
+    run = run_generate(out, cfg, workers=args.workers)
+    wall = time.perf_counter() - t0
+    m = metrics_for_dataset(out)
+    console = Console(width=120)
+    console.print(f"hand {args.hand}: {run.grasps} grasps ({run.validated} validated) in {wall:.0f} s on "
+                  f"{args.workers} worker(s): {run.validated / wall if wall else 0:.2f} validated grasps/s; "
+                  f"{run.failed_units} unit(s) failed, {len(run.infeasible or [])} (object, type) pairs infeasible")
+    console.print(f"stage seconds (summed over workers): {json.dumps({k: round(v, 1) for k, v in (run.seconds or {}).items()})}")
+    console.print(format_table({args.hand: m}))
+    data = m.model_dump()
+    for key, op, thr, label in TARGETS:
+        v = data.get(key)
+        ok = v is not None and {"<=": v <= thr, "<": v < thr, ">=": v >= thr}[op]
+        console.print(f"{'PASS' if ok else 'MISS'}  {label}: {v if v is None else round(v, 4)} (target {op} {thr})")
+
+
+if __name__ == "__main__":
+    main()
