@@ -86,6 +86,8 @@ def attach(app: typer.Typer) -> None:
         ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Ray cluster (default: local Ray)."),
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
+        steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
+                                            "method's: 150 ours, 6000 DexGraspNet)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -104,7 +106,8 @@ def attach(app: typer.Typer) -> None:
             st.registry.get("sims", sim)
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
-                             method=method, sim=sim, protocol=protocol)
+                             method=method, sim=sim, protocol=protocol,
+                             optim={} if steps is None else {"steps": steps})
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
@@ -143,9 +146,11 @@ def attach(app: typer.Typer) -> None:
         batch: int = typer.Option(8, "--batch", min=1),
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1),
         seed: Optional[int] = typer.Option(None, "--seed"),
+        steps: int = typer.Option(300, "--steps", min=1, help="Optimisation steps, the same for every row."),
         json_: bool = typer.Option(False, "--json"),
     ):
-        """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, budget, seed."""
+        """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
+        optimisation steps and seed."""
         from ..datagen.metrics import format_table
         from ..datagen.pipeline import METHODS, GenerateConfig
 
@@ -154,7 +159,7 @@ def attach(app: typer.Typer) -> None:
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
-                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim)
+                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, optim={"steps": steps})
         rows = {}
         for method in METHODS:
             cfg = GenerateConfig(method=method, **base)
