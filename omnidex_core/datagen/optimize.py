@@ -8,6 +8,11 @@ added with ``OptimConfig.weights``. Non-active joints stay at their initial valu
 the limits after every step (the hinge keeps the gradient honest between). The learning rates follow a cosine
 schedule from ``lr_*`` down to ``lr_* * lr_final``; the penetration weights ramp up from ``pen_ramp_start`` of
 their value to the full value over the first ``pen_ramp`` fraction of the steps (contacts first, then clean up).
+
+Speed (the hot path is penetration): hand-into-object uses only the ``pen_k`` hand samples deepest in the object
+(ranked by a cheap no-grad pass that skips samples outside the SDF grid); object-into-hand uses the ``pen_obj_k``
+object samples nearest the hand, ranked by the hand's self-collision spheres every step (default) or exactly every
+``pen_obj_refresh`` steps. Defaults: 150 steps, ~0.1 s per grasp in batches of 64 on one CPU thread (LEAP).
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
     from ..objects.sdf import SDFGrid
 
-__all__ = ["OptimConfig", "optimise", "grasp_energies", "ObjectGeometry", "object_geometry"]
+__all__ = ["OptimConfig", "optimise", "grasp_energies", "ObjectGeometry", "object_geometry", "nearest_object_points"]
 
 _PEN_TERMS = ("pen", "pen_obj")
 
@@ -46,11 +51,14 @@ class OptimConfig(BaseModel):
     pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
     pen_ramp_start: float = Field(0.1, ge=0, le=1)
     weights: EnergyWeights = Field(default_factory=EnergyWeights)
-    n_object_points: int = Field(512, ge=0, description="object surface samples for object-into-hand penetration")
+    n_object_points: int = Field(1024, ge=0, description="object surface samples for object-into-hand penetration")
     pen_k: int | None = Field(256, ge=1, description="hand samples per grasp that carry the penetration gradient "
                               "(the deepest; None = all)")
-    pen_obj_k: int | None = Field(48, ge=1, description="object samples per grasp measured against the hand "
-                                  "(the nearest to it; None = all)")
+    pen_obj_k: int | None = Field(48, ge=1, description="object samples per grasp that carry the object-into-hand "
+                                  "gradient: the nearest to the hand (ranked by its self-collision spheres every "
+                                  "step, or exactly every pen_obj_refresh steps); None = all")
+    pen_obj_refresh: int = Field(0, ge=0, description="0 = rank by the hand's self-collision spheres every step "
+                                 "(cheaper, misses points inside links the spheres do not cover)")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
 
@@ -64,7 +72,7 @@ class ObjectGeometry:
         self.normals = normals  # (N, 3)
 
 
-def object_geometry(asset: "ObjectAsset", n_points: int = 512, seed: int = 0, resolution: int = 96,
+def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, resolution: int = 96,
                     dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu") -> ObjectGeometry:
     """SDF grid (``asset.sdf``, cached) and ``n_points`` surface samples of an object."""
     s = asset.sample_surface(max(n_points, 1), seed=seed)
@@ -76,10 +84,12 @@ def object_geometry(asset: "ObjectAsset", n_points: int = 512, seed: int = 0, re
 def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
                    q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
                    region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
-                   pen_obj_k: int | None = None) -> dict[str, torch.Tensor]:
+                   pen_obj_k: int | None = None, object_points: torch.Tensor | None = None
+                   ) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
-    wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof)."""
+    wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
+    to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
@@ -92,12 +102,45 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     if w.pen:
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k)
     if w.pen_obj and len(geom.points):
-        terms["pen_obj"] = penetration_object_into_hand(st, hand, geom.points, k=pen_obj_k)
+        terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points) if object_points is not None
+                            else penetration_object_into_hand(st, hand, geom.points, k=pen_obj_k))
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:
         terms["joints"] = joint_limits(q, hand)
     return terms
+
+
+def _primitive_spheres(hand: "HandModel", state) -> tuple[torch.Tensor, torch.Tensor] | None:
+    """World centres (B, G, 3) and circumradii (G,) of the hand's collision primitives (None if it has hulls)."""
+    if len(hand._t_hull_link) or not len(hand._t_prim_kind):
+        return None
+    Tinv = hand._t_prim_Tinv  # link -> primitive frame
+    c_link = -(Tinv[:, :3, :3].transpose(1, 2) @ Tinv[:, :3, 3:])[..., 0]  # primitive centre, link frame
+    T = state.link_transforms[:, hand._t_prim_link]  # (B, G, 4, 4)
+    centres = (T[..., :3, :3] @ c_link[None, :, :, None])[..., 0] + T[..., :3, 3]
+    kind, par = hand._t_prim_kind, hand._t_prim_params
+    radius = torch.where(kind == 0, par.norm(dim=-1), torch.where(kind == 1, par[:, 0], par[:, :2].norm(dim=-1)))
+    return centres, radius
+
+
+@torch.no_grad()
+def nearest_object_points(hand: "HandModel", points: torch.Tensor, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
+                          q: torch.Tensor, k: int, prefilter: int = 4) -> torch.Tensor:
+    """The k object samples (N, 3) with the smallest signed distance to each hand -> (B, k, 3): ranked exactly
+    among the ``prefilter * k`` samples closest to the primitives' bounding spheres."""
+    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=False)
+    B, N = q.shape[0], len(points)
+    k = min(k, N)
+    cand = points[None].expand(B, -1, -1)
+    sph = _primitive_spheres(hand, st)
+    if sph is not None and prefilter * k < N:
+        centres, radius = sph
+        lower = (torch.cdist(cand, centres) - radius).amin(-1)  # a lower bound of the distance
+        cand = points[lower.topk(prefilter * k, dim=-1, largest=False).indices]
+    d = hand.signed_distance(st, cand)
+    idx = d.topk(k, dim=-1, largest=False).indices
+    return cand.gather(1, idx[..., None].expand(-1, -1, 3))
 
 
 def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0) -> torch.Tensor:
@@ -143,13 +186,20 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         q[:, active] = qa_
         return q
 
+    use_near = bool(cfg.weights.pen_obj) and len(geom.points) > 0 and cfg.pen_obj_k is not None \
+        and cfg.pen_obj_k < len(geom.points) and cfg.pen_obj_refresh > 0
+    near = None
     for step in range(cfg.steps):
         frac = step / max(1, cfg.steps - 1)
         scale = cfg.lr_final + (1 - cfg.lr_final) * 0.5 * (1 + math.cos(math.pi * frac))
         for g, lr in zip(opt.param_groups, base_lr):
             g["lr"] = lr * scale
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
-        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k)
+        if use_near and step % cfg.pen_obj_refresh == 0:
+            near = nearest_object_points(hand, geom.points, pos.detach(), rot.detach(), full_q(qa.detach()),
+                                         cfg.pen_obj_k)
+        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
+                               object_points=near if use_near else None)
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -165,6 +215,9 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         terms["total"] = _total(terms, cfg.weights)
         st = hand.forward(pos, R, q, with_surface=True)
         terms["pen_depth"] = penetration_hand_into_object(st, geom.sdf, reduce="max")
-        terms["pen_obj_depth"] = (penetration_object_into_hand(st, hand, geom.points, reduce="max")
-                                  if len(geom.points) else torch.zeros(B, dtype=dt, device=dev))
+        if len(geom.points):
+            near = nearest_object_points(hand, geom.points, pos, R, q, cfg.pen_obj_k or len(geom.points))
+            terms["pen_obj_depth"] = penetration_object_into_hand(st, hand, near, reduce="max")
+        else:
+            terms["pen_obj_depth"] = torch.zeros(B, dtype=dt, device=dev)
     return OptimResult(pos.detach().clone(), R.detach().clone(), q.detach().clone(), terms, init)

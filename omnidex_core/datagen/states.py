@@ -40,12 +40,17 @@ class StatesConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     squeeze_mode: Literal["force", "depth"] = "force"
-    squeeze_force: float = Field(3.0, ge=0, description="mean contact force of the squeeze (N), force mode")
+    squeeze_force: float = Field(8.0, ge=0, description="mean contact force of the squeeze (N), force mode")
     squeeze_depth: float = Field(0.015, ge=0, description="contacts pushed this far into the object (m), depth mode")
     pregrasp_open: float = Field(0.015, ge=0, description="contacts moved this far out of the object (m)")
     backoff: float = Field(0.005, ge=0, description="wrist back-off along the palm normal (m), also the increment")
     max_backoff: float = Field(0.05, ge=0)
+    open_blends: tuple[float, ...] = Field((0.0, 0.25, 0.5, 1.0), description="pregrasp search: fractions of the "
+                                           "way from the DLS-opened joints to the open pose, tried in order")
     damping: float = Field(1e-4, gt=0, description="DLS damping lambda (m^2)")
+    path_checks: tuple[float, ...] = Field((0.33, 0.67), description="pregrasp search: points of the pregrasp -> "
+                                           "grasp path (fractions) that must not penetrate deeper than the grasp")
+    path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
 
 
@@ -184,7 +189,7 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     best_cost = torch.full((B,), float("inf"), dtype=q.dtype, device=q.device)
     backs = [cfg.backoff * k for k in range(1, int(cfg.max_backoff / cfg.backoff) + 1)] if cfg.backoff > 0 else [0.0]
     found = torch.zeros(B, dtype=torch.bool, device=q.device)
-    for blend in (0.0, 0.25, 0.5, 1.0):
+    for blend in cfg.open_blends:
         cand_q = hand.clamp(q_pre + blend * (q_open - q_pre))
         cand_q = torch.where(active, cand_q, q)
         spen_ok = hand.self_penetration(hand.forward(pos, R, cand_q, with_surface=False)) <= spen_grasp + 1e-4
@@ -192,7 +197,13 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
             cand_pos = pos - back * normal
             pen = penetration_hand_into_object(hand.forward(cand_pos, R, cand_q, with_surface=True), sdf,
                                                reduce="max")
-            ok = spen_ok & (pen <= limit) & ~found
+            # the validator moves linearly from pregrasp to grasp: the path must not sweep through the object
+            path = torch.zeros_like(pen)
+            for t in cfg.path_checks:
+                st_t = hand.forward(cand_pos + t * (pos - cand_pos), R, cand_q + t * (q - cand_q), with_surface=True)
+                path = torch.maximum(path, penetration_hand_into_object(st_t, sdf, reduce="max"))
+            ok = spen_ok & (pen <= limit) & (path <= torch.clamp(pen_grasp, min=1e-4) + cfg.path_tolerance) & ~found
+            pen = torch.maximum(pen, path)
             best_pos[ok], best_q[ok] = cand_pos[ok], cand_q[ok]
             found |= ok
             # fallback for grasps where nothing is clear: the least penetrating candidate

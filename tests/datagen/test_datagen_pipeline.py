@@ -22,7 +22,7 @@ from omnidex_core.plugins import registry
 from omnidex_core.sim import SimScene, get_protocol
 
 runner = CliRunner()
-OBJECT, TYPES = "box_000", [9, 16]  # Palmar Pinch (pad) and Lateral (side) on a small box
+OBJECT, TYPES = "box_000", [12, 27]  # Precision Disk and Quadpod on a small box
 FAST = {"steps": 60}
 
 
@@ -33,9 +33,9 @@ def _cfg(**kw) -> GenerateConfig:
 
 
 def test_units_cover_the_job_once_and_seeds_are_stable():
-    units, skipped = plan_units(_cfg(per_type=5, batch=2), lambda o, t: "" if t == 9 else "nope")
-    assert [u.key for u in units] == ["box_000|t09|b000", "box_000|t09|b001", "box_000|t09|b002"]
-    assert [u.size for u in units] == [2, 2, 1] and skipped == [("box_000", 16, "nope")]
+    units, skipped = plan_units(_cfg(per_type=5, batch=2), lambda o, t: "" if t == 12 else "nope")
+    assert [u.key for u in units] == ["box_000|t12|b000", "box_000|t12|b001", "box_000|t12|b002"]
+    assert [u.size for u in units] == [2, 2, 1] and skipped == [("box_000", 27, "nope")]
     assert unit_seed(3, units[0].key) == unit_seed(3, units[0].key) != unit_seed(4, units[0].key)
 
 
@@ -117,7 +117,7 @@ def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
 
 def test_ray_executor_matches_local(tmp_path):
     ray = pytest.importorskip("ray")
-    cfg = _cfg(types=[9], sim=None)
+    cfg = _cfg(types=[12], sim=None)
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         run_generate(tmp_path / "ray", cfg, executor="ray")

@@ -1,0 +1,86 @@
+"""MuJoCo ``fc`` success of optimised grasps from the full sampler chain (f_config -> AC-Sampler ->
+Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP. Fixed seeds per (object, type).
+
+    OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/bench_datagen_fc.py
+    OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
+
+Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
+direction), mean optimised penetration (hand samples in the object SDF) and mean |sdf| per designated region.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import warnings
+import zlib
+
+import numpy as np
+import torch
+
+warnings.simplefilter("ignore")
+torch.set_num_threads(1)
+
+from omnidex_core.datagen.configuration import f_config  # noqa: E402
+from omnidex_core.datagen.contacts import sample_primary_contacts  # noqa: E402
+from omnidex_core.datagen.initial import sample_initial_poses  # noqa: E402
+from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
+from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
+from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
+from omnidex_core.plugins import registry  # noqa: E402
+from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
+from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
+
+
+def main() -> None:
+    hand = registry().create("hands", "leap")
+    lib = registry().create("objects", "builtin")
+    objs = os.environ.get("OBJS", "bottle_001,mug_000").split(",")
+    types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))
+    B = int(os.environ.get("B", 4))
+    oc, sc = eval(os.environ.get("OC", "{}")), eval(os.environ.get("SC", "{}"))
+    proto = get_protocol("fc")
+    tot = ok = match = 0
+    pens: list[float] = []
+    t_opt = 0.0
+    for on in objs:
+        asset = lib.load(on)
+        scene = SimScene(hand, asset.name, asset.convex_pieces(), proto.physics)
+        geom = object_geometry(asset, OptimConfig(**oc).n_object_points)
+        backend = registry().create("sims", "mujoco")
+        backend.load(scene)
+        for tid in types:
+            rng = np.random.default_rng(zlib.crc32(f"{on}{tid}".encode()))
+            try:
+                cfg = f_config(get_grasp_type(tid), hand, asset, rng)
+                contacts = sample_primary_contacts(asset, cfg, B, rng)
+                init = sample_initial_poses(hand, asset, cfg, contacts, rng, batch=B)
+            except Exception:  # type not applicable to this object
+                continue
+            t0 = time.perf_counter()
+            res = optimise(hand, asset, init, OptimConfig(**oc), geom)
+            t_opt += time.perf_counter() - t0
+            batch = derive_states(hand, asset, res, StatesConfig(**sc))
+            sem = realised_semantics(hand, asset, batch)
+            marks = []
+            for i in range(batch.grasp.shape[0]):
+                states = GraspStates(*(HandPose.from_qpos(x[i].numpy()) for x in
+                                       (batch.pregrasp, batch.grasp, batch.squeeze)))
+                r = proto.run(backend, scene, states)
+                ok += r.success
+                match += set(sem.contact_fingers[i]) == set(cfg.active_fingers)
+                marks.append("P" if not r.prefilter_passed else "." if r.success else r.directions[-1].direction)
+            tot += len(marks)
+            e = res.energies
+            pens += e["pen_depth"].tolist()
+            print(f"{on:16s} {cfg.feix_name:22s} fc {marks.count('.')}/{len(marks)} {''.join(marks):10s} "
+                  f"pen {1000 * e['pen_depth'].mean():.2f} mm  touch/region "
+                  f"{1000 * (e['touch'] / len(init.target_regions)).mean():.1f} mm", flush=True)
+        backend.close()
+    print(f"TOTAL fc {ok}/{tot} = {ok / max(tot, 1):.2f}  mean pen {1000 * np.mean(pens):.3f} mm  "
+          f"realised fingers == intended {match / max(tot, 1):.2f}  optimise {1000 * t_opt / max(tot, 1):.0f} ms/grasp "
+          f"(batches of {B})")
+
+
+if __name__ == "__main__":
+    main()
