@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
-from ..hands.geometry import hull_distance_torch, signed_distance_torch
 from .energies import penetration_hand_into_object
 from .states import quat_wxyz_to_rotmat
 from .types import GraspBatch, RealisedSemantics
@@ -50,22 +49,8 @@ class ContactMap:
 
 
 def link_signed_distance(hand: "HandModel", state: "HandState", points: torch.Tensor) -> torch.Tensor:
-    """Signed distance of world points (B, N, 3) to each hand link's collision geometry -> (B, N, L) (inf for a
-    link without collision geometry). ``min`` over the last axis equals ``hand.signed_distance``."""
-    B, N = points.shape[:2]
-    L = len(hand.link_names)
-    out = points.new_full((B, N, L), float("inf"))
-    from ..hands.model import _rigid_inverse
-
-    if len(hand._t_prim_kind):
-        Tinv = hand._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, hand._t_prim_link])
-        d = signed_distance_torch(points, Tinv, hand._t_prim_kind, hand._t_prim_params)
-        out = out.scatter_reduce(2, hand._t_prim_link.expand(B, N, -1), d, "amin")
-    if len(hand._t_hull_link):
-        Tinv = hand._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, hand._t_hull_link])
-        d = hull_distance_torch(points, Tinv, hand._t_hull_planes)
-        out = out.scatter_reduce(2, hand._t_hull_link.expand(B, N, -1), d, "amin")
-    return out
+    """Signed distance of world points (B, N, 3) to each hand link -> (B, N, L); see HandModel.link_signed_distance."""
+    return hand.link_signed_distance(state, points)
 
 
 def state_from_qpos(hand: "HandModel", qpos: torch.Tensor, with_surface: bool = True) -> "HandState":

@@ -444,20 +444,36 @@ class HandModel:
         R, t = T[:, :3, :3], T[:, :3, 3]
         return (R @ self._t_palm_center + t, R @ self._t_palm_normal, R @ self._t_palm_approach)
 
+    def _geom_distances(self, state: HandState, points: torch.Tensor) -> list[tuple[torch.Tensor, torch.Tensor]]:
+        """[(distance (B, N, G), link index (G,))] for the primitives and for the convex hulls."""
+        out = []
+        if len(self._t_prim_kind):
+            Tinv = self._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link])
+            out.append((signed_distance_torch(points, Tinv, self._t_prim_kind, self._t_prim_params),
+                        self._t_prim_link))
+        if len(self._t_hull_link):
+            Tinv = self._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link])
+            out.append((hull_distance_torch(points, Tinv, self._t_hull_planes), self._t_hull_link))
+        return out
+
     def signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
         """Signed distance (B, N) of world points (B, N, 3) to the hand's collision geometry, negative inside.
 
         Boxes, cylinders and spheres are exact; a collision mesh is its convex hull (exact inside, a lower bound
         of the distance outside, near the hull's edges)."""
         best = points.new_full(points.shape[:2], float("inf"))
-        if len(self._t_prim_kind):
-            Tinv = self._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link])
-            d = signed_distance_torch(points, Tinv, self._t_prim_kind, self._t_prim_params)
+        for d, _ in self._geom_distances(state, points):
             best = torch.minimum(best, d.amin(-1))
-        if len(self._t_hull_link):
-            Tinv = self._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link])
-            best = torch.minimum(best, hull_distance_torch(points, Tinv, self._t_hull_planes).amin(-1))
         return best
+
+    def link_signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
+        """Signed distance (B, N, L) of world points (B, N, 3) to each link's collision geometry (inf for a link
+        without any); its minimum over links is :meth:`signed_distance`."""
+        B, N = points.shape[:2]
+        out = points.new_full((B, N, len(self.meta.link_names)), float("inf"))
+        for d, link in self._geom_distances(state, points):
+            out = out.scatter_reduce(2, link.expand(B, N, -1), d, "amin")
+        return out
 
     # -- assets & info -------------------------------------------------------------------------------------
     def assets(self, cache_dir: str | Path | None = None):

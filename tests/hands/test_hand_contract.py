@@ -251,3 +251,19 @@ def test_palm_frame_is_on_the_palm_and_points_out(hand):
     n = _to_link(st, 0, hand.meta.palm_link, (centre + normal).double().numpy()) - c
     assert abs(signed_distance_np(geoms, c)[0]) < 3e-3, "palm centre should lie on the palm surface"
     assert signed_distance_np(geoms, c + 5e-3 * n)[0] > 3e-3, "palm normal should point out of the palm"
+
+
+def test_link_signed_distance_is_per_link_and_its_minimum_is_the_hand_distance(hand):
+    import torch
+
+    torch.manual_seed(0)
+    q = hand.pose("power_pregrasp")[None]
+    st = hand.forward(None, None, q, with_surface=True)
+    jitter = 0.002 * torch.randn_like(st.surface_points[:, ::7])
+    pts = st.surface_points[:, ::7] + jitter
+    per_link = hand.link_signed_distance(st, pts)
+    assert per_link.shape == (1, pts.shape[1], len(hand.link_names))
+    assert torch.allclose(per_link.amin(-1), hand.signed_distance(st, pts), atol=1e-6)
+    own = per_link[0, torch.arange(pts.shape[1]), st.surface_link[::7]]
+    # A jittered surface sample is no farther from its own link's surface than the jitter moved it.
+    assert (own.abs() <= jitter[0].norm(dim=-1) + 1e-5).all()
