@@ -88,8 +88,7 @@ def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
     try:
         deadline = time.time() + 120
         while time.time() < deadline:
-            parts = list((out / GRASPS_TABLE).glob("*.parquet")) if (out / GRASPS_TABLE).is_dir() else []
-            if len(parts) >= 2:
+            if (out / "manifest.json").is_file() and len(DatasetStore.open(out).completed_units(GRASPS_TABLE)) >= 2:
                 break
             time.sleep(0.2)
         proc.send_signal(signal.SIGKILL)
