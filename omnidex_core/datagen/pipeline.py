@@ -295,7 +295,8 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         progress(0, len(tasks))
     for result in _execute(tasks, executor, workers, ray_address):
         if result.error is not None:
-            store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])
+            if not store.has_unit(FAILURES_TABLE, result.key):  # a crash may have come between the two writes
+                store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])
             run.failed_units += 1
         if result.grasps or result.error is not None:
             store.write_unit(GRASPS_TABLE, result.key, result.grasps, schema=grasp_schema())
