@@ -19,6 +19,21 @@ except ImportError:  # pragma: no cover - torch is a core dependency
 from omnidex_core import plugins as _plugins
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _isolated_cache(tmp_path_factory):
+    """Generated assets (hand MJCFs, SDF grids, convex pieces) and imported objects go to a session temp dir,
+    never the user's ~/.cache (set OMNIDEX_TEST_CACHE to reuse a cache between local runs)."""
+    saved = {k: os.environ.get(k) for k in ("OMNIDEX_CACHE", "OMNIDEX_OBJECTS")}
+    os.environ["OMNIDEX_CACHE"] = os.environ.get("OMNIDEX_TEST_CACHE") or str(tmp_path_factory.mktemp("cache"))
+    os.environ["OMNIDEX_OBJECTS"] = str(tmp_path_factory.mktemp("objects"))
+    yield
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
+
+
 @pytest.fixture
 def make_registry():
     """Build a registry from in-test plugin objects only (entry points off), installed as the process registry

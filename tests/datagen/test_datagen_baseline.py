@@ -23,19 +23,6 @@ from omnidex_core.plugins import registry
 FAST = dict(sdf_resolution=48, n_object_points=128, n_part_points=256)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _cache(tmp_path_factory):
-    import os
-
-    old = os.environ.get("OMNIDEX_CACHE")
-    os.environ["OMNIDEX_CACHE"] = str(tmp_path_factory.mktemp("omnidex-cache"))
-    yield
-    if old is None:
-        os.environ.pop("OMNIDEX_CACHE", None)
-    else:
-        os.environ["OMNIDEX_CACHE"] = old
-
-
 @pytest.fixture(scope="module")
 def hand():
     with warnings.catch_warnings():
