@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import typer
+from rich.markup import escape
 
 from ..config import PLUGIN_KEYS
 from ..errors import UnknownNameError
@@ -37,11 +38,11 @@ def show(ctx: typer.Context, json_: bool = typer.Option(False, "--json", help="M
         return
     console.print(f"[bold]config source:[/] {data['source'] or '(built-in defaults)'}")
     for key, value in data["config"].items():
-        console.print(f"  {key} = {value!r}")
+        console.print(f"  {key} = {escape(repr(value))}")
     console.print("[bold]plugins:[/]")
     for key, role in data["plugins"].items():
         status = "available" if role["available"] else f"unavailable: {role['reason']}"
-        console.print(f"  {key:<20} {role['name']:<12} {status}")
+        console.print(f"  {key:<20} {role['name']:<12} {escape(status)}")
 
 
 def attach(app: typer.Typer) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from ._common import console, print_json, state
@@ -24,9 +25,9 @@ def attach(app: typer.Typer) -> None:
             if not entries:
                 table.add_row(kind, "[dim](none)[/]", "", "")
             for e in entries:
-                status = "[green]available[/]" if e.available else f"[yellow]unavailable[/]: {e.reason}"
+                status = "[green]available[/]" if e.available else f"[yellow]unavailable[/]: {escape(e.reason)}"
                 dist = f"{e.distribution} {e.version}" if e.distribution else "(in-process)"
                 table.add_row(kind, e.name, dist, status)
         console.print(table)
         for f in reg.failures:
-            console.print(f"[red]failed[/] {f.plugin} ({f.distribution or '?'}): {f.error}")
+            console.print(f"[red]failed[/] {escape(f.plugin)} ({escape(f.distribution or '?')}): {escape(f.error)}")

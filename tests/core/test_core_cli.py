@@ -79,3 +79,9 @@ def test_dataset_info(reg, tmp_path):
     assert "1 pending" in text.output
     missing = runner.invoke(app, ["dataset", "info", str(tmp_path / "nope")])
     assert missing.exit_code == 2 and "is not an OmniDex dataset" in missing.stderr
+
+
+def test_install_hints_survive_rich_markup(reg):
+    """'pip install omnidex[sims]' must not be eaten as a rich markup tag in the table."""
+    result = runner.invoke(app, ["plugins"])
+    assert "omnidex[sims]" in result.output
