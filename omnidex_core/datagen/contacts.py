@@ -12,6 +12,15 @@ check (two contacts: ``G c = 0`` iff they are antipodal):
 3. f_DFC = ||G c||^2 of the pair (centre = midpoint); pairs under ``dfc_threshold`` are valid. Rounds repeat
    until ``n`` are valid (or ``max_rounds``); ``n`` are drawn among the valid ones (diversity), topped up with
    the lowest-DFC remaining candidates if too few were valid.
+
+Centre of mass: a pinch resists a disturbance at the centre of mass only with torsional friction about its
+contact line, so a ``com_aim`` fraction of the rays is aimed from p1 through ``asset.center_mass`` (when that
+is within ``com_cone_deg`` of the inward normal; never with ``cone_deg=0``, straight rays), and the valid pairs are ranked by the distance of the centre
+of mass from their contact line relative to the part size: the ``n`` are drawn among the best ``com_keep``
+fraction of the valid pairs (at least ``n``), so pairs through the centre of mass win where the part allows.
+Exposure: a pair is dropped when either contact lies deeper than ``exposure_m`` inside the object's convex hull
+along every free direction near its normal (the inner wall or bottom of a mug, the body behind a handle: no room
+for a finger; see :func:`_exposed`), unless no pair is left.
 """
 
 from __future__ import annotations
@@ -44,6 +53,11 @@ class ContactSamplerConfig(BaseModel):
     dfc_threshold: float = Field(0.1, gt=0)
     max_rounds: int = Field(4, ge=1)
     cone_deg: float = Field(15.0, ge=0, le=80)
+    com_aim: float = Field(0.5, ge=0, le=1)
+    com_cone_deg: float = Field(35.0, ge=0, le=89)
+    com_keep: float = Field(0.25, gt=0, le=1)
+    min_rays: int = Field(256, ge=1)
+    exposure_m: float = Field(0.025, ge=0)
 
 
 def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.ndarray:
@@ -60,11 +74,44 @@ def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.nda
     return out / np.linalg.norm(out, axis=1, keepdims=True)
 
 
+def _exposed(asset: "ObjectAsset", points: np.ndarray, normals: np.ndarray, depth: float) -> np.ndarray:
+    """(P,) bool: a finger can reach the point from outside the object's convex hull within ``depth`` metres along
+    the normal or a direction 60 deg off it (6 azimuths) without passing through the object (rejects the inner
+    wall and bottom of a mug, the body behind a handle; the inner wall just below a rim stays reachable)."""
+    P = len(points)
+    helper = np.where(np.abs(normals[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
+    u = np.cross(normals, helper)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    w = np.cross(normals, u)
+    phi = np.arange(6) * (np.pi / 3)
+    tilt = np.cos(np.pi / 3) * normals[:, None] + np.sin(np.pi / 3) * (
+        np.cos(phi)[None, :, None] * u[:, None] + np.sin(phi)[None, :, None] * w[:, None])
+    dirs = np.concatenate([normals[:, None], tilt], 1).reshape(-1, 3)  # (P * 7, 3)
+    orig = np.repeat(points, 7, axis=0) + 1e-4 * dirs
+    t_obj = np.full(len(dirs), np.inf)
+    loc, ray, _ = asset.mesh.ray.intersects_location(orig, dirs, multiple_hits=False)
+    if len(ray):
+        t_obj[ray] = np.linalg.norm(loc - orig[ray], axis=1)
+    t_hull = np.zeros(len(dirs))
+    hull = asset.mesh.convex_hull
+    loc, ray, _ = hull.ray.intersects_location(orig, dirs, multiple_hits=False)
+    if len(ray):
+        t_hull[ray] = np.linalg.norm(loc - orig[ray], axis=1)
+    reach = np.where(t_obj > t_hull, t_hull, np.inf).reshape(P, 7).min(1)
+    return reach <= depth
+
+
 def _round(asset: "ObjectAsset", part: str, m: int, lo: float, hi: float, cone: float,
-           rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+           rng: np.random.Generator, com: np.ndarray | None = None, com_aim: float = 0.0,
+           com_cone: float = 0.0, exposure: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """One round: candidate pairs (C, 2, 3) points and normals."""
     s = asset.sample_surface(m, seed=int(rng.integers(2 ** 31)), part=part)
     d = _tilted(-s.normals, cone, rng)
+    if com is not None and com_aim > 0 and cone > 0:  # aim a share of the rays through the centre of mass
+        to = com[None] - s.points
+        to /= np.linalg.norm(to, axis=1, keepdims=True) + 1e-12
+        aim = (rng.random(m) < com_aim) & ((to * -s.normals).sum(1) >= np.cos(com_cone))
+        d[aim] = _tilted(to[aim], np.deg2rad(2.0), rng)
     locs, ray, tri = asset.mesh.ray.intersects_location(s.points + 1e-5 * d, d, multiple_hits=True)
     if not len(ray):
         return np.zeros((0, 2, 3)), np.zeros((0, 2, 3))
@@ -83,12 +130,18 @@ def _round(asset: "ObjectAsset", part: str, m: int, lo: float, hi: float, cone: 
     r = ray[pick]
     pts = np.stack([s.points[r], locs[pick]], 1)
     nrm = np.stack([s.normals[r], fn[pick]], 1)
+    if exposure > 0 and len(pts):  # both contacts must be reachable from outside (not deep in a cavity)
+        ok = _exposed(asset, pts.reshape(-1, 3), nrm.reshape(-1, 3), exposure).reshape(-1, 2).all(1)
+        if ok.any():
+            pts, nrm = pts[ok], nrm[ok]
     return pts, nrm
 
 
 def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n: int, rng: np.random.Generator, *,
                             oversample: int = 8, dfc_threshold: float = 0.1, max_rounds: int = 4,
-                            cone_deg: float = 15.0, separation: tuple[float, float] | None = None,
+                            cone_deg: float = 15.0, com_aim: float = 0.5, com_cone_deg: float = 35.0,
+                            com_keep: float = 0.25, min_rays: int = 256, exposure_m: float = 0.025,
+                            separation: tuple[float, float] | None = None,
                             dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"
                             ) -> PrimaryContacts:
     """``n`` primary contact pairs on ``config.part`` (object frame): points/normals (n, 2, 3), dfc (n,).
@@ -96,19 +149,21 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     ``separation`` (metres) overrides ``config.extra["separation_m"]``. Raises :class:`NoContactsError` when no
     admissible pair exists. ``stats``: candidates, valid, rounds, acceptance (valid / candidates)."""
     ContactSamplerConfig(oversample=oversample, dfc_threshold=dfc_threshold, max_rounds=max_rounds,
-                         cone_deg=cone_deg)
+                         cone_deg=cone_deg, com_aim=com_aim, com_cone_deg=com_cone_deg, com_keep=com_keep,
+                         min_rays=min_rays, exposure_m=exposure_m)
     if n < 1:
         raise ValueError(f"n must be >= 1, got {n}")
     lo, hi = separation or config.extra.get("separation_m", (1e-3, 0.2))
     part = config.part
     cone = np.deg2rad(cone_deg)
+    com = np.asarray(asset.center_mass, float)
     pts_l, nrm_l, dfc_l = [], [], []
     n_valid, rounds, seeds = 0, 0, 0
     while rounds < max_rounds and n_valid < n:
         rounds += 1
-        m = n * oversample
+        m = max(n * oversample, min_rays)
         seeds += m
-        p, nr = _round(asset, part, m, lo, hi, cone, rng)
+        p, nr = _round(asset, part, m, lo, hi, cone, rng, com, com_aim, np.deg2rad(com_cone_deg), exposure_m)
         if not len(p):
             continue
         e = dfc_energy(torch.as_tensor(p), torch.as_tensor(nr)).numpy()
@@ -122,11 +177,20 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
             f"apart in {seeds} rays (grasp type {config.feix_id} {config.feix_name!r})")
     P, N, E = np.concatenate(pts_l), np.concatenate(nrm_l), np.concatenate(dfc_l)
     valid = np.nonzero(E < dfc_threshold)[0]
+    # distance of the centre of mass from each contact line, relative to the part size
+    u = P[:, 1] - P[:, 0]
+    u /= np.linalg.norm(u, axis=1, keepdims=True) + 1e-12
+    d_com = np.linalg.norm(np.cross(com[None] - P[:, 0], u), axis=1)
+    pv = np.asarray(asset.mesh.vertices)[np.asarray(asset.mesh.faces)[asset.part_face_mask(part)].ravel()]
+    size = float(np.linalg.norm(np.ptp(pv, axis=0))) or 1.0
+    com_score = d_com / size
     if len(valid) >= n:
-        idx = rng.choice(valid, size=n, replace=False)
+        n_keep = min(len(valid), max(n, int(np.ceil(com_keep * len(valid)))))
+        best = valid[np.argsort(com_score[valid], kind="stable")[:n_keep]]
+        idx = rng.choice(best, size=n, replace=False)
     else:
         rest = np.setdiff1d(np.arange(len(E)), valid)
-        rest = rest[np.argsort(E[rest])]
+        rest = rest[np.argsort(E[rest] / dfc_threshold + com_score[rest])]
         idx = np.concatenate([valid, rest])[:n]
         if len(idx) < n:  # fewer candidates than asked: repeat them
             idx = idx[rng.integers(len(idx), size=n)]
@@ -134,5 +198,6 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
                           normals=torch.as_tensor(N[idx], dtype=dtype, device=device),
                           dfc=torch.as_tensor(E[idx], dtype=dtype, device=device), part=part)
     out.stats = {"candidates": float(len(E)), "valid": float(len(valid)), "rounds": float(rounds),
-                 "seeds": float(seeds), "acceptance": float(len(valid) / max(len(E), 1))}
+                 "seeds": float(seeds), "acceptance": float(len(valid) / max(len(E), 1)),
+                 "com_line_mm": float(1000 * d_com[idx].mean())}
     return out

@@ -40,7 +40,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTerms", "region_point_index",
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
-           "penetration_object_into_hand", "self_penetration", "joint_limits", "hand_keypoints",
+           "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf"]
 
 
@@ -57,6 +57,10 @@ class EnergyWeights(BaseModel):
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
     joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
+    off_part: float = Field(0.0, ge=0, description="sum over object samples NOT on the target part of "
+                            "relu(off_part_delta - hand distance) (m): keeps the hand's contacts on the intended "
+                            "part so the realised affordance vote matches it")
+    off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
 
 
 class DexGraspNetWeights(BaseModel):
@@ -206,6 +210,21 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(-hand.signed_distance(state, pts))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
+
+
+def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tensor, off_mask: Tensor,
+                     delta: float, k: int | None = None) -> Tensor:
+    """Object samples of other parts near or inside the hand: sum of relu(delta - hand.signed_distance) over the
+    points with ``off_mask`` -> (B,) metres. object_points (B, N, 3), off_mask (B, N) bool; ``k``: only the k
+    off-part points closest to the hand's self-collision spheres are measured."""
+    pts, msk = object_points, off_mask
+    if k is not None and k < pts.shape[1]:
+        with torch.no_grad():
+            proxy = (torch.cdist(pts, state.sphere_centers.detach()) - state.sphere_radii).amin(-1)
+            proxy = torch.where(msk, proxy, torch.full_like(proxy, float("inf")))
+            idx = proxy.topk(k, dim=-1, largest=False).indices
+        pts, msk = pts.gather(1, idx[..., None].expand(-1, -1, 3)), msk.gather(1, idx)
+    return (torch.relu(delta - hand.signed_distance(state, pts)) * msk.to(pts.dtype)).sum(-1)
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:

@@ -24,7 +24,8 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
-from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, penetration_hand_into_object,
+from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, off_part_contact,
+                       penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index, self_penetration)
 from .types import InitialPoses, OptimResult
 
@@ -51,7 +52,13 @@ class OptimConfig(BaseModel):
     pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
     pen_ramp_start: float = Field(0.1, ge=0, le=1)
     weights: EnergyWeights = Field(default_factory=EnergyWeights)
-    n_object_points: int = Field(1024, ge=0, description="object surface samples for object-into-hand penetration")
+    n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
+                                 "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
+                                 "hand between samples)")
+    pen_obj_local: int | None = Field(1024, ge=1, description="per grasp, the object samples nearest its hand "
+                                      "(re-chosen every pen_obj_local_refresh steps by the self-collision spheres) "
+                                      "among which pen_obj_k are ranked each step; None = rank all every step")
+    pen_obj_local_refresh: int = Field(25, ge=1)
     pen_k: int | None = Field(256, ge=1, description="hand samples per grasp that carry the penetration gradient "
                               "(the deepest; None = all)")
     pen_obj_k: int | None = Field(48, ge=1, description="object samples per grasp that carry the object-into-hand "
@@ -66,10 +73,13 @@ class OptimConfig(BaseModel):
 class ObjectGeometry:
     """What the energies need of an object: its SDF grid and surface samples (torch, object frame)."""
 
-    def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor):
+    def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor,
+                 labels: torch.Tensor | None = None, part_names: tuple[str, ...] = ()):
         self.sdf = sdf
         self.points = points  # (N, 3)
         self.normals = normals  # (N, 3)
+        self.labels = labels  # (N,) long part index of each sample (asset.part_names order), None = unknown
+        self.part_names = tuple(part_names)
 
 
 def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, resolution: int = 96,
@@ -78,18 +88,22 @@ def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, r
     s = asset.sample_surface(max(n_points, 1), seed=seed)
     pts = torch.as_tensor(s.points, dtype=dtype, device=device)[:n_points]
     nrm = torch.as_tensor(s.normals, dtype=dtype, device=device)[:n_points]
-    return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm)
+    lab = torch.as_tensor(s.labels, dtype=torch.long, device=device)[:n_points]
+    return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm, lab, tuple(asset.part_names))
 
 
 def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
                    q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
                    region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
-                   pen_obj_k: int | None = None, object_points: torch.Tensor | None = None
+                   pen_obj_k: int | None = None, object_points: torch.Tensor | None = None,
+                   local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None
                    ) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
     wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
-    to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``)."""
+    to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``); ``local_points``
+    (B, m, 3): per-grasp candidates ranked by ``pen_obj_k`` instead of all of ``geom.points``; ``local_off``
+    (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
@@ -103,12 +117,29 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k)
     if w.pen_obj and len(geom.points):
         terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points) if object_points is not None
-                            else penetration_object_into_hand(st, hand, geom.points, k=pen_obj_k))
+                            else penetration_object_into_hand(st, hand, local_points if local_points is not None
+                                                              else geom.points, k=pen_obj_k))
+    if w.off_part and len(geom.points):
+        off = local_off
+        pts = local_points
+        if off is None:
+            off = _off_mask(geom, init)
+            pts = geom.points[None].expand(q.shape[0], -1, -1)
+            off = off[None].expand(q.shape[0], -1)
+        if off is not None and bool(off.any()):
+            terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k)
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:
         terms["joints"] = joint_limits(q, hand)
     return terms
+
+
+def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
+    """(N,) bool: geom samples on parts other than the configuration's target part (None: not applicable)."""
+    if geom.labels is None or init.config.part not in geom.part_names:
+        return None
+    return geom.labels != geom.part_names.index(init.config.part)
 
 
 def _primitive_spheres(hand: "HandModel", state) -> tuple[torch.Tensor, torch.Tensor] | None:
@@ -188,7 +219,19 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
 
     use_near = bool(cfg.weights.pen_obj) and len(geom.points) > 0 and cfg.pen_obj_k is not None \
         and cfg.pen_obj_k < len(geom.points) and cfg.pen_obj_refresh > 0
-    near = None
+    near = local = local_off = None
+    use_local = bool(cfg.weights.pen_obj) and not use_near and cfg.pen_obj_local is not None \
+        and cfg.pen_obj_local < len(geom.points)
+
+    off_all = _off_mask(geom, init)
+
+    def local_subset() -> tuple[torch.Tensor, torch.Tensor | None]:
+        with torch.no_grad():
+            st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
+            proxy = (torch.cdist(geom.points[None].expand(B, -1, -1), st.sphere_centers) - st.sphere_radii).amin(-1)
+            idx = proxy.topk(cfg.pen_obj_local, dim=-1, largest=False).indices
+            return geom.points[idx], (off_all[idx] if off_all is not None else None)
+
     for step in range(cfg.steps):
         frac = step / max(1, cfg.steps - 1)
         scale = cfg.lr_final + (1 - cfg.lr_final) * 0.5 * (1 + math.cos(math.pi * frac))
@@ -198,8 +241,11 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         if use_near and step % cfg.pen_obj_refresh == 0:
             near = nearest_object_points(hand, geom.points, pos.detach(), rot.detach(), full_q(qa.detach()),
                                          cfg.pen_obj_k)
+        if use_local and step % cfg.pen_obj_local_refresh == 0:
+            local, local_off = local_subset()
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
-                               object_points=near if use_near else None)
+                               object_points=near if use_near else None, local_points=local,
+                               local_off=local_off)
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()

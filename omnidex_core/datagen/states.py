@@ -52,6 +52,9 @@ class StatesConfig(BaseModel):
                                            "grasp path (fractions) that must not penetrate deeper than the grasp")
     path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
+    touch_distance: float | None = Field(None, ge=0, description="force mode: contacts farther than this (m) "
+                                         "from the surface after optimisation get no squeeze force and are left "
+                                         "out of the force balance (None = every designated contact presses)")
 
 
 def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
@@ -121,11 +124,15 @@ def contact_step(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Te
 
 
 def balanced_forces(points: torch.Tensor, normals: torch.Tensor, mean_force: float, reg: float = 0.1,
-                    length: float = 0.05) -> torch.Tensor:
+                    length: float = 0.05, mask: torch.Tensor | None = None) -> torch.Tensor:
     """Contact force magnitudes (B, K) around ``mean_force`` whose inward forces ``-F_k n_k`` best cancel in net
     force and torque (torque about the contacts' mean, divided by ``length``): F = F0 (1 + d) with
-    d = argmin |W (1 + d)|^2 + reg |d|^2, clamped to [0.3, 3] F0."""
+    d = argmin |W (1 + d)|^2 + reg |d|^2, clamped to [0.3, 3] F0. ``mask`` (B, K) bool: only those contacts
+    press (the others get 0 and stay out of the balance)."""
     B, K, _ = points.shape
+    if mask is not None:
+        m = mask.to(points.dtype)[..., None]
+        return balanced_forces(points, normals * m, mean_force, reg, length) * mask.to(points.dtype)
     rel = (points - points.mean(1, keepdim=True)) / length
     W = torch.cat([normals, torch.linalg.cross(rel, normals, dim=-1)], -1).transpose(1, 2)  # (B, 6, K)
     M = W.transpose(1, 2) @ W
@@ -136,13 +143,14 @@ def balanced_forces(points: torch.Tensor, normals: torch.Tensor, mean_force: flo
 
 def force_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
                   contact_index: torch.Tensor, points: torch.Tensor, normals: torch.Tensor, active: torch.Tensor,
-                  mean_force: float) -> torch.Tensor:
-    """Joint targets (B, n_dof) under which PD control presses the contacts with balanced inward forces."""
+                  mean_force: float, mask: torch.Tensor | None = None) -> torch.Tensor:
+    """Joint targets (B, n_dof) under which PD control presses the contacts with balanced inward forces
+    (``mask`` (B, K): the contacts that press, see :func:`balanced_forces`)."""
     act = active.nonzero()[:, 0]
     if len(act) == 0 or contact_index.shape[1] == 0:
         return q.clone()
     J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)  # (B, 3K, A)
-    F = balanced_forces(points, normals, mean_force)
+    F = balanced_forces(points, normals, mean_force, mask=mask)
     f = -(F[..., None] * normals)  # force the hand applies on the object (inward)
     tau = (J.transpose(1, 2) @ f.reshape(f.shape[0], -1, 1))[..., 0]  # (B, A)
     kp = torch.tensor([hand.annotation.gains_for(hand.joint_names[j]).kp for j in act.tolist()],
@@ -167,9 +175,10 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     st = hand.forward(pos, R, q, with_surface=True)
     if len(init.target_regions):
         c = region_contacts(st, region_point_index(hand, init.target_regions), init.target_points)
-        _, n_obj = object_sdf(sdf, c.points)  # outward object normals at the contacts
+        d_obj, n_obj = object_sdf(sdf, c.points)  # outward object normals at the contacts
         if cfg.squeeze_mode == "force":
-            q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force)
+            near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
+            q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force, near)
         else:
             q_sq = contact_step(hand, pos, R, q, c.index, -cfg.squeeze_depth * n_obj, active, cfg.damping)
         q_pre = contact_step(hand, pos, R, q, c.index, cfg.pregrasp_open * n_obj, active, cfg.damping)

@@ -1,0 +1,79 @@
+"""Quality rules of the DataGen samplers: contact lines near the centre of mass, reachable contacts, one designated
+region per hand link, the off-part contact energy and masked squeeze forces."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from omnidex_core.datagen.configuration import _one_per_link, f_config
+from omnidex_core.datagen.contacts import _exposed, sample_primary_contacts
+from omnidex_core.datagen.energies import off_part_contact
+from omnidex_core.datagen.states import balanced_forces
+
+from sampler_scenes import hand, obj
+
+
+def _com_line_distance(asset, pts: np.ndarray) -> np.ndarray:
+    u = pts[:, 1] - pts[:, 0]
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    return np.linalg.norm(np.cross(np.asarray(asset.center_mass)[None] - pts[:, 0], u), axis=1)
+
+
+def test_pinch_contact_lines_pass_near_the_centre_of_mass():
+    # a two-finger pinch resists a push at the centre of mass only through torsional friction about its line
+    leap, asset = hand("leap"), obj("screwdriver_001")
+    cfg = f_config(9, leap, asset, np.random.default_rng(0), part="handle")
+    ranked = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1))
+    plain = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), com_aim=0.0, com_keep=1.0)
+    d_ranked = _com_line_distance(asset, ranked.points.double().numpy())
+    d_plain = _com_line_distance(asset, plain.points.double().numpy())
+    assert np.median(d_ranked) < 0.5 * np.median(d_plain)
+    assert float(ranked.dfc.max()) < 0.1  # still force-closure pairs
+
+
+def test_pinches_on_a_mug_body_avoid_the_cavity():
+    # the inner wall and bottom of a mug are no place for a fingertip; the wall below the rim is reachable
+    leap, asset = hand("leap"), obj("mug_000")
+    cfg = f_config(9, leap, asset, np.random.default_rng(0), part="body")
+    pc = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(2))
+    pts, nrm = pc.points.double().numpy().reshape(-1, 3), pc.normals.double().numpy().reshape(-1, 3)
+    assert _exposed(asset, pts, nrm, 0.025).all()
+    off = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(2), exposure_m=0.0)
+    pts0, nrm0 = off.points.double().numpy().reshape(-1, 3), off.normals.double().numpy().reshape(-1, 3)
+    assert not _exposed(asset, pts0, nrm0, 0.025).all()  # without the rule some contacts sit in the cavity
+
+
+def test_one_region_per_link_keeps_the_primaries_and_every_finger():
+    # configuration.ONE_REGION_PER_LINK (off by default) reduces each link's designated regions to one
+    leap, asset = hand("leap"), obj("box_001")
+    regs = leap.meta.regions
+    for t in (3, 7, 14, 16, 19, 27, 32):
+        cfg = f_config(t, leap, asset, np.random.default_rng(0))
+        kept = _one_per_link(leap, list(cfg.contact_regions), cfg.primary_regions, cfg.opposition)
+        links = [regs[i].link for i in kept]
+        assert len(links) == len(set(links)), (t, [regs[i].name for i in kept])
+        assert set(cfg.primary_regions) <= set(kept) <= set(cfg.contact_regions)
+        assert {regs[i].finger for i in kept} == {regs[i].finger for i in cfg.contact_regions}
+        if cfg.opposition != "side":  # a pad-opposition link touches with its pad, not its side
+            assert all(regs[i].kind != "side" or i in cfg.primary_regions for i in kept
+                       if any(regs[j].link == regs[i].link and regs[j].kind == "pad" for j in cfg.contact_regions))
+
+
+def test_off_part_contact_counts_only_other_parts_near_the_hand():
+    leap = hand("leap")
+    st = leap.forward(torch.zeros(1, 3), torch.eye(3)[None], leap.pose("open")[None], with_surface=True)
+    tip = st.fingertips[:, 0]  # (1, 3) a point on the hand
+    far = tip + torch.tensor([[0.0, 0.0, 0.5]])
+    pts = torch.stack([tip, far], 1)  # (1, 2, 3)
+    on_hand_other_part = off_part_contact(st, leap, pts, torch.tensor([[True, True]]), 0.004)
+    on_hand_target_part = off_part_contact(st, leap, pts, torch.tensor([[False, True]]), 0.004)
+    assert float(on_hand_other_part) > 0 and float(on_hand_target_part) == 0
+
+
+def test_masked_squeeze_forces_leave_far_contacts_out():
+    pts = torch.tensor([[[0.0, 0.0, 0.02], [0.0, 0.0, -0.02], [0.03, 0.0, 0.0]]])
+    nrm = torch.tensor([[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]])
+    F = balanced_forces(pts, nrm, 8.0, mask=torch.tensor([[True, True, False]]))
+    assert float(F[0, 2]) == 0.0
+    assert abs(float(F[0, 0] - F[0, 1])) < 1e-4 and float(F[0, 0]) > 1.0  # the two opposing contacts balance
