@@ -140,3 +140,38 @@ def test_object_frame_mass_and_gravity(sim, leap):
         backend.step(50)
         assert backend.object_pose().pos[2] - pose.pos[2] == pytest.approx(-0.5 * 9.81 * 0.2 ** 2, rel=0.03)
         assert backend.joint_positions() == pytest.approx(leap.pose("open").numpy(), abs=1e-3)  # hand unmoved
+
+
+# -- rotated wrists (regression: SAPIEN's twist/swing wrist drive was unstable far from the identity) ------------------
+def _rotated(grasp: GraspStates, quat_wxyz) -> tuple[GraspStates, trimesh.Trimesh]:
+    """The power grasp with hand and cylinder rotated together about the object origin: the same grasp, physically."""
+    from scipy.spatial.transform import Rotation
+
+    w, x, y, z = quat_wxyz
+    rot = Rotation.from_quat([x, y, z, w])
+
+    def turn(s: HandPose) -> HandPose:
+        xyzw = (rot * Rotation.from_quat(np.roll(s.wrist_quat, -1))).as_quat()
+        return HandPose(rot.apply(s.wrist_pos), np.roll(xyzw, 1), s.joints)
+
+    mesh = cylinder()
+    T = np.eye(4)
+    T[:3, :3] = rot.as_matrix()
+    mesh.apply_transform(T)
+    return GraspStates(turn(grasp.pregrasp), turn(grasp.grasp), turn(grasp.squeeze)), mesh
+
+
+ROTATIONS = {
+    "palm_up": (0.0, 1.0, 0.0, 0.0),  # 180 deg about x (the twist/swing decomposition's singular case)
+    "dataset_wrist": (0.44345646, -0.57055234, -0.35928526, 0.59053408),  # 127 deg, a DataGen grasp's wrist
+}
+
+
+@pytest.mark.parametrize("rotation", list(ROTATIONS))
+def test_fc_rotated_power_grasp_holds(sim, leap, power_grasp, rotation):
+    """A grasp that holds must hold whatever the wrist orientation: before the SLERP wrist drive, SAPIEN's hand spun
+    away from any wrist target far from the identity and threw the object (0/176 DataGen grasps held)."""
+    grasp, mesh = _rotated(power_grasp, ROTATIONS[rotation])
+    res = run(sim, leap, grasp, get_protocol("fc"), pieces=[mesh])
+    assert res.success, res
+    assert all(d.translation_m < 0.02 and d.rotation_deg < 10 for d in res.directions)

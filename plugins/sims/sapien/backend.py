@@ -3,7 +3,11 @@
 World: ``sapien.Scene([PhysxCpuSystem()])`` with zero scene gravity and TGS. The hand is the collision-only URDF
 (``HandAssets.collision_urdf``) loaded as an articulation. Free base: the root link is pulled to the wrist target
 by a stiff 6-D ``PhysxDriveComponent`` from the world (implicit spring-damper, like MuJoCo's weld to a mocap
-body); fixed base: the root is fixed and teleported to the target. Joints: PhysX joint drives in force mode,
+body): x/y/z linear drives and a SLERP angular drive. (Not PhysX's twist + swing drives: they act on a
+twist/swing decomposition of the rotation error that is only well conditioned near the drive frame; for wrist
+targets rotated far from the identity, as generated grasps are, the wrist's rotation error grew ~1.7x per step
+and the spinning hand threw the object. The SLERP drive acts on the whole error quaternion, at any orientation.)
+Fixed base: the root is fixed and teleported to the target. Joints: PhysX joint drives in force mode,
 ``tau = kp (q* - q) - kd qdot`` integrated implicitly by PhysX (stable at any step), with the hand's gains,
 ``kd`` plus the hand's joint damping, the hand's armature, and the URDF effort x ``effort_scale`` as force limit.
 Couplings: the coupled joint is driven too, its target following the driver (``hand.expand`` of the targets).
@@ -127,8 +131,8 @@ class SapienBackend(SimBackend):
             d, dr = 2.0 * np.sqrt(k * m), 2.0 * np.sqrt(kr * 1e-3)
             for axis in "xyz":
                 getattr(drive, f"set_drive_property_{axis}")(k, d, 1e4, "force")
-            drive.set_drive_property_twist(kr, dr, 1e3, "force")
-            drive.set_drive_property_swing(kr, dr, 1e3, "force")
+            # SLERP, not twist + swing: those are unstable for targets far from the drive frame (module docstring)
+            drive.set_drive_property_slerp(kr, dr, 1e3, "force")
 
         self._build_object(scene, patch)
         self._force = np.zeros(3)
