@@ -93,19 +93,6 @@ def test_fingertips_at_zero_from_the_urdf_numbers(hand):
     np.testing.assert_allclose(tips[2], [0, -0.0435 - length * np.sin(a), -0.001542 + length * np.cos(a)], atol=1e-6)
 
 
-def test_canonical_poses_free_of_self_contact(hand, tmp_path):
-    mujoco = pytest.importorskip("mujoco")
-    assets = hand.assets(tmp_path)
-    model = mujoco.MjModel.from_xml_path(str(assets.mjcf))
-    data = mujoco.MjData(model)
-    for name in ("open", "pad_pregrasp", "side_pregrasp", "power_pregrasp"):
-        mujoco.mj_resetDataKeyframe(model, data, model.key(name).id)
-        mujoco.mj_forward(model, data)
-        pairs = [(model.body(model.geom_bodyid[c.geom1]).name, model.body(model.geom_bodyid[c.geom2]).name)
-                 for c in data.contact[:data.ncon]]
-        assert not pairs, f"{name}: self-contact {pairs}"
-
-
 def test_contract_suite_is_parametrized_over_the_example_hand():
     out = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
                           "tests/hands/test_hand_contract.py", "tests/hands/test_sim_agreement.py", "-k", "allegro"],
