@@ -13,7 +13,7 @@ import hashlib
 import math
 import os
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validation_table
 from ..dataset.store import DatasetStore
 from ..errors import OmniDexError
+from ..executors import run_tasks
 
 __all__ = ["GenerateConfig", "WorkUnit", "plan_units", "generate_unit", "run_generate", "unit_seed", "METHODS"]
 
@@ -211,41 +212,6 @@ class GenerateRun:
     seconds: dict[str, float] | None = None
 
 
-def _init_worker() -> None:
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    import torch
-
-    torch.set_num_threads(1)
-
-
-def _execute(tasks: list[tuple[Callable, tuple]], executor: str, workers: int, ray_address: str | None
-             ) -> Iterable[UnitResult]:
-    """Run (fn, args) tasks; yield results as they complete."""
-    if executor == "ray":
-        import ray
-
-        if not ray.is_initialized():
-            ray.init(address=ray_address, num_cpus=None if ray_address else workers, include_dashboard=False,
-                     log_to_driver=False, ignore_reinit_error=True)
-        remote = {fn: ray.remote(num_cpus=1)(fn) for fn, _ in tasks}
-        pending = [remote[fn].remote(*args) for fn, args in tasks]
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
-    elif workers <= 1:
-        for fn, args in tasks:
-            yield fn(*args)
-    else:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                 initializer=_init_worker) as pool:
-            futures = [pool.submit(fn, *args) for fn, args in tasks]
-            for fut in as_completed(futures):
-                yield fut.result()
-
-
 def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor: Literal["local", "ray"] = "local",
                  workers: int = 1, ray_address: str | None = None,
                  progress: Callable[[int, int], None] | None = None, stack: dict[str, Any] | None = None
@@ -293,7 +259,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     t0 = time.perf_counter()
     if progress:
         progress(0, len(tasks))
-    for result in _execute(tasks, executor, workers, ray_address):
+    for _, result in run_tasks(tasks, executor, workers, ray_address):
         if result.error is not None:
             if not store.has_unit(FAILURES_TABLE, result.key):  # a crash may have come between the two writes
                 store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])

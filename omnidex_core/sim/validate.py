@@ -10,8 +10,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -20,6 +19,7 @@ import pyarrow as pa
 from ..dataset.records import GRASPS_TABLE, GraspRecord, validation_table
 from ..dataset.store import DatasetStore
 from ..errors import DatasetError
+from ..executors import run_tasks
 from .backend import SimScene
 from .protocols import PROTOCOLS, get_protocol
 from .types import direction_key
@@ -95,20 +95,12 @@ def validate_records(records: Sequence[GraspRecord], sim: str, protocol_name: st
     return rows
 
 
-def _init_worker() -> None:
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    import torch
-
-    torch.set_num_threads(1)
-
-
 @dataclass
 class ValidationRun:
     validated_units: int = 0
     validated_grasps: int = 0
     skipped_units: int = 0
     elapsed_s: float = 0.0
-    per_sim_s: dict[str, float] = field(default_factory=dict)
 
 
 def validate_dataset(path: str | os.PathLike[str], sims: Sequence[str], protocols: Sequence[str] = ("fc",),
@@ -155,19 +147,8 @@ def validate_dataset(path: str | os.PathLike[str], sims: Sequence[str], protocol
 
     if progress:
         progress(0, total)
-    if workers <= 1:
-        for job in jobs:
-            t = time.perf_counter()
-            _write(job, validate_unit(job))
-            run.per_sim_s[job.sim] = run.per_sim_s.get(job.sim, 0.0) + time.perf_counter() - t
-    else:
-        import multiprocessing as mp
-
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                 initializer=_init_worker) as pool:
-            futures = {pool.submit(validate_unit, job): job for job in jobs}
-            for fut in as_completed(futures):
-                _write(futures[fut], fut.result())
+    for i, rows in run_tasks([(validate_unit, (job,)) for job in jobs], "local", workers):
+        _write(jobs[i], rows)
     run.elapsed_s = time.perf_counter() - t0
     return run
 

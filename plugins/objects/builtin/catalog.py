@@ -14,7 +14,7 @@ import numpy as np
 
 from omnidex_core.objects.compose import PartBuilder
 
-from .shapes import (SEG, SEG_SMALL, box, capsule, cylinder_between, handle_loop, lathe, plate, radial_profile,
+from .shapes import (SEG, box, capsule, cylinder_between, handle_loop, lathe, plate, radial_profile,
                      rounded_box, rounded_rect, vessel)
 
 

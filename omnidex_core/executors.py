@@ -1,0 +1,59 @@
+"""Running independent work units: in-process, on a local process pool (default), or as Ray tasks.
+
+Used by every long job (generation, validation): each yields results as units finish, so the caller writes each
+unit to the dataset as soon as it is done and a crash loses only the units in flight.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+__all__ = ["run_tasks", "init_worker"]
+
+
+def init_worker() -> None:
+    """Worker start-up: one torch thread (small batched ops are much faster so on few cores)."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def run_tasks(tasks: Sequence[tuple[Callable[..., Any], tuple]], executor: str = "local", workers: int = 1,
+              ray_address: str | None = None) -> Iterator[tuple[int, Any]]:
+    """Run ``(fn, args)`` tasks; yield ``(task index, result)`` in completion order.
+
+    executor "local": in this process when ``workers <= 1``, else a spawned process pool of ``workers``;
+    "ray": Ray tasks on the cluster at ``ray_address`` (a local Ray with ``workers`` CPUs when None and Ray is not
+    already initialised).
+    """
+    if executor == "ray":
+        import ray
+
+        if not ray.is_initialized():
+            ray.init(address=ray_address, num_cpus=None if ray_address else workers, include_dashboard=False,
+                     log_to_driver=False, ignore_reinit_error=True)
+        remote = {fn: ray.remote(num_cpus=1)(fn) for fn, _ in tasks}
+        index = {remote[fn].remote(*args): i for i, (fn, args) in enumerate(tasks)}
+        pending = list(index)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield index[done[0]], ray.get(done[0])
+    elif executor != "local":
+        from .errors import UnknownNameError
+
+        raise UnknownNameError("executor", executor, ["local", "ray"])
+    elif workers <= 1:
+        for i, (fn, args) in enumerate(tasks):
+            yield i, fn(*args)
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                 initializer=init_worker) as pool:
+            futures = {pool.submit(fn, *args): i for i, (fn, args) in enumerate(tasks)}
+            for fut in as_completed(futures):
+                yield futures[fut], fut.result()
