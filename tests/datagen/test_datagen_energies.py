@@ -6,22 +6,12 @@ from __future__ import annotations
 import pytest
 import torch
 
-from optim_scenes import box_asset, make_leap, pinch_init
+from optim_scenes import pinch_init
 
 from omnidex_core.datagen.energies import (EnergyWeights, contact_alignment, dexgraspnet_energy, joint_limits,
                                            penetration_hand_into_object, penetration_object_into_hand,
                                            region_point_index, self_penetration, weighted_sum)
 from omnidex_core.datagen.optimize import grasp_energies, object_geometry
-
-
-@pytest.fixture(scope="module")
-def leap():
-    return make_leap()
-
-
-@pytest.fixture(scope="module")
-def box():
-    return box_asset()
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from optim_scenes import box_asset, make_leap, pinch_init
+from optim_scenes import pinch_init
 
 from omnidex_core.datagen.energies import (object_sdf, penetration_hand_into_object, region_contacts,
                                            region_point_index)
@@ -16,16 +16,6 @@ from omnidex_core.datagen.semantics import state_from_qpos
 from omnidex_core.datagen.states import derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from omnidex_core.hands.rotation import rot6d_to_matrix
 from omnidex_core.plugins import registry
-
-
-@pytest.fixture(scope="module")
-def leap():
-    return make_leap()
-
-
-@pytest.fixture(scope="module")
-def box():
-    return box_asset()
 
 
 @pytest.fixture(scope="module")

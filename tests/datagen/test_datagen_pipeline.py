@@ -4,7 +4,6 @@ killed run, and the Ray executor on a local cluster."""
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys

@@ -8,17 +8,12 @@ import pytest
 import torch
 import trimesh
 
-from optim_scenes import make_leap, pinch_init, region_id
+from optim_scenes import pinch_init, region_id
 
 from omnidex_core.datagen.semantics import contact_map, link_signed_distance, realised_semantics
 from omnidex_core.datagen.states import to_qpos
 from omnidex_core.datagen.types import GraspBatch
 from omnidex_core.objects.asset import ObjectAsset, PartInfo
-
-
-@pytest.fixture(scope="module")
-def leap():
-    return make_leap()
 
 
 SLACK = 0.004

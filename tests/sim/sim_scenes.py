@@ -10,7 +10,6 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-import pytest
 import trimesh
 
 from omnidex_core.plugins import registry

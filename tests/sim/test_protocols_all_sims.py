@@ -12,7 +12,7 @@ import trimesh
 from omnidex_core.plugins import registry
 from omnidex_core.sim import DIRECTIONS, FCProtocol, GraspStates, HandPose, Pose, SimScene, get_protocol
 
-from sim_scenes import PALM_X, RADIUS, cylinder
+from sim_scenes import cylinder
 
 SIMS = ["mujoco", "pybullet", "sapien"]
 
