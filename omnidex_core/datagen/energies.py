@@ -14,14 +14,16 @@ Semantic contact alignment (the paper's term), per designated contact region k w
 
 * ``c_k = argmin_{p in P_k} |p - t_k|``: the region point closest to its target (selection re-done every step,
   so a region may roll over the target rather than being glued to one sampled point);
-* ``align = sum_k |c_k - t_k|``  pulls the region onto its target;
-* ``touch = sum_k |sdf(c_k)|``   makes that point lie on the surface (lets it slide to a reachable spot near the
-  target when the exact target cannot be reached without penetrating);
+* ``align = sum_k relu(|c_k - t_k| - tol)``  pulls the region onto its target (``align_tolerance``, default 0);
+* ``touch = sum_k |sdf(c_k) - margin|``   makes that point lie on the surface, ``margin`` outside it (lets it slide
+  to a reachable spot near the target when the exact target cannot be reached without penetrating);
 * ``normal = sum_k (1 + n_hand(c_k) . n_obj(c_k)) / 2``  the region's outward normal opposes the object's outward
   normal at the contact (0 when facing, 1 when pointing away), so the region touches with its pad, not its back.
 
 ``dfc`` is the DFC energy ``||G c||^2`` of the contact points ``c_k`` with the object's outward normals there
-(``omnidex_core.datagen.dfc.dfc_energy``).
+(``omnidex_core.datagen.dfc.dfc_energy``); ``wrench`` the relative net wrench of their best equilibrium forces
+inside friction cones (``wrench.py``). Penetration terms count depths beyond ``-margin`` (hand samples within
+``margin`` of the object, object samples within ``margin`` of the hand), so a grasp settles touching-not-overlapping.
 """
 
 from __future__ import annotations
@@ -41,7 +43,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTerms", "region_point_index",
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
-           "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf"]
+           "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance"]
 
 
 class EnergyWeights(BaseModel):
@@ -53,6 +55,9 @@ class EnergyWeights(BaseModel):
     touch: float = Field(300.0, ge=0, description="sum_k |sdf(c_k)| (m)")
     normal: float = Field(0.5, ge=0, description="sum_k (1 + n_hand . n_obj) / 2")
     dfc: float = Field(1.0, ge=0, description="||G c||^2 of the region contacts")
+    wrench: float = Field(30.0, ge=0, description="relative net wrench of the region contacts' best equilibrium "
+                          "forces inside friction cones (wrench.py), in [0, 1]")
+    wrench_mu: float = Field(0.5, ge=0, description="friction coefficient of the wrench term's cones")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
@@ -61,6 +66,11 @@ class EnergyWeights(BaseModel):
                             "relu(off_part_delta - hand distance) (m): keeps the hand's contacts on the intended "
                             "part so the realised affordance vote matches it")
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
+    align_tolerance: float = Field(0.0, ge=0, description="m: align counts only the distance beyond this (a "
+                                   "region within it of its target is not pulled further)")
+    margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
+                          "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
+                          "touches without overlap and the squeeze closes the gap")
 
 
 class DexGraspNetWeights(BaseModel):
@@ -90,12 +100,13 @@ def weighted_sum(terms: Mapping[str, Tensor], weights: BaseModel | Mapping[str, 
     return total
 
 
-def object_sdf(sdf: "SDFGrid", points: Tensor) -> tuple[Tensor, Tensor]:
-    """Signed distance (...,) (differentiable) and outward unit normal (..., 3) (detached) at ``points`` (..., 3).
+def object_sdf(sdf: "SDFGrid", points: Tensor, normals_differentiable: bool = False) -> tuple[Tensor, Tensor]:
+    """Signed distance (...,) (differentiable) and outward unit normal (..., 3) (detached unless
+    ``normals_differentiable``) at ``points`` (..., 3).
 
     Outside the grid the distance is the grid's cheap bound (distance to the grid box + the value there), which is
     what an optimiser needs (a gradient towards the object) without an exact mesh query per step."""
-    q = sdf(points, exact_outside=False)
+    q = sdf(points, exact_outside=False, grad_differentiable=normals_differentiable)
     return q.distance, torch.nn.functional.normalize(q.gradient, dim=-1, eps=1e-9)
 
 
@@ -149,15 +160,16 @@ class AlignmentTerms(NamedTuple):
 
 
 def contact_alignment(state: "HandState", region_index: tuple[Tensor, Tensor], targets: Tensor,
-                      sdf: "SDFGrid") -> AlignmentTerms:
+                      sdf: "SDFGrid", normals_differentiable: bool = False, margin: float = 0.0,
+                      align_tolerance: float = 0.0) -> AlignmentTerms:
     """Semantic contact alignment of the designated regions to their target object points (see module doc).
 
     region_index: from ``region_point_index(hand, init.target_regions)``; targets: (B, K, 3) object points."""
     c = region_contacts(state, region_index, targets)
-    d, n_obj = object_sdf(sdf, c.points)
-    align = (c.points - targets).square().sum(-1).add(1e-10).sqrt().sum(-1)
-    touch = d.abs().sum(-1)
-    normal = ((1.0 + (c.normals * n_obj).sum(-1)) * 0.5).sum(-1)
+    d, n_obj = object_sdf(sdf, c.points, normals_differentiable)
+    align = torch.relu((c.points - targets).square().sum(-1).add(1e-10).sqrt() - align_tolerance).sum(-1)
+    touch = (d - margin).abs().sum(-1)
+    normal = ((1.0 + (c.normals * n_obj.detach()).sum(-1)) * 0.5).sum(-1)
     return AlignmentTerms(align, touch, normal, c, n_obj, d)
 
 
@@ -166,9 +178,36 @@ def dfc(points: Tensor, object_normals: Tensor, center: Tensor | None = None) ->
     return dfc_energy(points, object_normals, center)
 
 
+def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm: dict | None = None,
+                   warm_iters: int = 5) -> Tensor:
+    """Relative net wrench (B,) in [0, 1] of the contacts' best equilibrium forces inside friction cones
+    (``wrench.cone_balanced_forces``; 0 = the contacts can squeeze the object without pushing it anywhere).
+
+    The forces are solved without gradient and kept fixed in each contact's own frame (normal and tangential
+    components); the gradient moves the contact points and, through ``object_normals`` when they are
+    differentiable, turns the contacts' normals towards equilibrium. ``warm``: a dict kept across optimiser steps;
+    the previous step's forces warm-start the solve (``warm_iters`` iterations instead of 100)."""
+    from .wrench import cone_balanced_forces, wrench_residual
+
+    prev = warm.get("f") if warm is not None else None
+    if prev is not None and prev.shape != points.shape:
+        prev = None
+    f, _ = cone_balanced_forces(points.detach(), object_normals.detach(), mu,
+                                iters=100 if prev is None else warm_iters, init=prev)
+    if warm is not None:
+        warm["f"] = f
+    n0 = -object_normals.detach()
+    a = (f * n0).sum(-1, keepdim=True)
+    t = f - a * n0
+    axis = -object_normals
+    force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)
+    w = wrench_residual(points, force)
+    return w.square().sum(-1) / a.sum((-1, -2)).square().clamp_min(1e-9)
+
+
 # -- penetration, limits ---------------------------------------------------------------------------------------
 def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: str = "sum",
-                                 k: int | None = None) -> Tensor:
+                                 k: int | None = None, margin: float = 0.0) -> Tensor:
     """Hand surface points inside the object: sum (or max, ``reduce="max"``) of relu(-sdf) over the hand's
     surface samples -> (B,) metres. Needs a state with ``with_surface=True``.
 
@@ -189,12 +228,12 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
             d_all = d_all.view(pts.shape[:2])
         idx = d_all.topk(k, dim=-1, largest=False).indices
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
-    depth = torch.relu(-sdf(pts, exact_outside=False).distance)
+    depth = torch.relu(margin - sdf(pts, exact_outside=False).distance)
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
 
 
 def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_points: Tensor, *,
-                                 reduce: str = "sum", k: int | None = None) -> Tensor:
+                                 reduce: str = "sum", k: int | None = None, margin: float = 0.0) -> Tensor:
     """Object surface points (N, 3) or (B, N, 3) inside the hand's collision geometry: sum (or max) of
     relu(-hand.signed_distance) -> (B,) metres.
 
@@ -208,7 +247,7 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
             proxy = (torch.cdist(pts, state.sphere_centers.detach()) - state.sphere_radii).amin(-1)
             idx = proxy.topk(k, dim=-1, largest=False).indices
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
-    depth = torch.relu(-hand.signed_distance(state, pts))
+    depth = torch.relu(margin - hand.signed_distance(state, pts))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
 
 

@@ -11,8 +11,10 @@ their value to the full value over the first ``pen_ramp`` fraction of the steps 
 
 Speed (the hot path is penetration): hand-into-object uses only the ``pen_k`` hand samples deepest in the object
 (ranked by a cheap no-grad pass that skips samples outside the SDF grid); object-into-hand uses the ``pen_obj_k``
-object samples nearest the hand, ranked by the hand's self-collision spheres every step (default) or exactly every
-``pen_obj_refresh`` steps. Defaults: 150 steps, ~0.1 s per grasp in batches of 64 on one CPU thread (LEAP).
+object samples nearest the hand's collision geometry, ranked exactly every ``pen_obj_rank_every`` steps among a
+per-grasp local subset (``pen_obj_local`` samples nearest the self-collision spheres, re-chosen every
+``pen_obj_local_refresh`` steps). The spheres alone are no ranking: a large link (the palm box) is covered by large
+spheres, and the points nearest their surfaces are not the ones inside the box.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
-from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, off_part_contact,
+from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, off_part_contact, wrench_balance,
                        penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index, self_penetration)
 from .types import InitialPoses, OptimResult
@@ -44,28 +46,31 @@ class OptimConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    steps: int = Field(150, ge=0)
+    steps: int = Field(300, ge=0, description="Adam steps (150 -> 300: fc success 45 % -> 54 % on the "
+                       "optimiser benchmark set, twice the time)")
     lr_pos: float = Field(0.002, gt=0, description="Adam step size of the wrist translation (m)")
     lr_rot: float = Field(0.01, gt=0, description="Adam step size of the 6-D rotation entries")
     lr_joint: float = Field(0.03, gt=0, description="Adam step size of the active joints (rad)")
     lr_final: float = Field(0.1, gt=0, le=1, description="final learning rate as a fraction of the initial")
     pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
     pen_ramp_start: float = Field(0.1, ge=0, le=1)
+    align_final: float = Field(1.0, ge=0, le=1, description="the align weight falls linearly to this fraction of "
+                               "its value over the steps: targets guide the start, contact physics the end")
     weights: EnergyWeights = Field(default_factory=EnergyWeights)
     n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
                                  "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
                                  "hand between samples)")
     pen_obj_local: int | None = Field(1024, ge=1, description="per grasp, the object samples nearest its hand "
                                       "(re-chosen every pen_obj_local_refresh steps by the self-collision spheres) "
-                                      "among which pen_obj_k are ranked each step; None = rank all every step")
+                                      "among which pen_obj_k are ranked exactly; None = all samples")
     pen_obj_local_refresh: int = Field(25, ge=1)
     pen_k: int | None = Field(256, ge=1, description="hand samples per grasp that carry the penetration gradient "
                               "(the deepest; None = all)")
-    pen_obj_k: int | None = Field(48, ge=1, description="object samples per grasp that carry the object-into-hand "
-                                  "gradient: the nearest to the hand (ranked by its self-collision spheres every "
-                                  "step, or exactly every pen_obj_refresh steps); None = all")
-    pen_obj_refresh: int = Field(0, ge=0, description="0 = rank by the hand's self-collision spheres every step "
-                                 "(cheaper, misses points inside links the spheres do not cover)")
+    pen_obj_k: int | None = Field(64, ge=1, description="object samples per grasp that carry the object-into-hand "
+                                  "gradient: the nearest to the hand's collision geometry, ranked exactly every "
+                                  "pen_obj_rank_every steps; None = all local samples")
+    pen_obj_rank_every: int = Field(4, ge=1, description="steps between exact rankings of the local samples (the "
+                                    "hand moves well under a millimetre per step)")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
 
@@ -96,29 +101,34 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                    q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
                    region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
                    pen_obj_k: int | None = None, object_points: torch.Tensor | None = None,
-                   local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None
-                   ) -> dict[str, torch.Tensor]:
+                   local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None,
+                   warm: dict | None = None) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
     wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
     to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``); ``local_points``
     (B, m, 3): per-grasp candidates ranked by ``pen_obj_k`` instead of all of ``geom.points``; ``local_off``
-    (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``)."""
+    (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``);
+    ``warm``: a dict the optimiser keeps across steps (warm start of the wrench term's force solve)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
     terms: dict[str, torch.Tensor] = {}
-    if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc):
-        al = contact_alignment(st, ridx, init.target_points, geom.sdf)
+    if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc or w.wrench):
+        al = contact_alignment(st, ridx, init.target_points, geom.sdf, normals_differentiable=w.wrench > 0,
+                               margin=w.margin, align_tolerance=w.align_tolerance)
         terms.update(align=al.align, touch=al.touch, normal=al.normal)
         if w.dfc:
-            terms["dfc"] = dfc(al.contacts.points, al.object_normals)
+            terms["dfc"] = dfc(al.contacts.points, al.object_normals.detach())
+        if w.wrench:
+            terms["wrench"] = wrench_balance(al.contacts.points, al.object_normals, w.wrench_mu, warm)
     if w.pen:
-        terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k)
+        terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k, margin=w.margin)
     if w.pen_obj and len(geom.points):
-        terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points) if object_points is not None
+        terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points, margin=w.margin)
+                            if object_points is not None
                             else penetration_object_into_hand(st, hand, local_points if local_points is not None
-                                                              else geom.points, k=pen_obj_k))
+                                                              else geom.points, k=pen_obj_k, margin=w.margin))
     if w.off_part and len(geom.points):
         off = local_off
         pts = local_points
@@ -142,43 +152,27 @@ def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
     return geom.labels != geom.part_names.index(init.config.part)
 
 
-def _primitive_spheres(hand: "HandModel", state) -> tuple[torch.Tensor, torch.Tensor] | None:
-    """World centres (B, G, 3) and circumradii (G,) of the hand's collision primitives (None if it has hulls)."""
-    if len(hand._t_hull_link) or not len(hand._t_prim_kind):
-        return None
-    Tinv = hand._t_prim_Tinv  # link -> primitive frame
-    c_link = -(Tinv[:, :3, :3].transpose(1, 2) @ Tinv[:, :3, 3:])[..., 0]  # primitive centre, link frame
-    T = state.link_transforms[:, hand._t_prim_link]  # (B, G, 4, 4)
-    centres = (T[..., :3, :3] @ c_link[None, :, :, None])[..., 0] + T[..., :3, 3]
-    kind, par = hand._t_prim_kind, hand._t_prim_params
-    radius = torch.where(kind == 0, par.norm(dim=-1), torch.where(kind == 1, par[:, 0], par[:, :2].norm(dim=-1)))
-    return centres, radius
-
-
 @torch.no_grad()
 def nearest_object_points(hand: "HandModel", points: torch.Tensor, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
-                          q: torch.Tensor, k: int, prefilter: int = 4) -> torch.Tensor:
-    """The k object samples (N, 3) with the smallest signed distance to each hand -> (B, k, 3): ranked exactly
-    among the ``prefilter * k`` samples closest to the primitives' bounding spheres."""
+                          q: torch.Tensor, k: int, chunk: int = 1024) -> torch.Tensor:
+    """The k object samples with the smallest exact signed distance to each hand's collision geometry.
+
+    points (N, 3) shared or (B, N, 3) per grasp -> (B, k, 3); ranked in chunks of ``chunk`` samples."""
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=False)
-    B, N = q.shape[0], len(points)
-    k = min(k, N)
-    cand = points[None].expand(B, -1, -1)
-    sph = _primitive_spheres(hand, st)
-    if sph is not None and prefilter * k < N:
-        centres, radius = sph
-        lower = (torch.cdist(cand, centres) - radius).amin(-1)  # a lower bound of the distance
-        cand = points[lower.topk(prefilter * k, dim=-1, largest=False).indices]
-    d = hand.signed_distance(st, cand)
+    B = q.shape[0]
+    pts = points if points.dim() == 3 else points[None].expand(B, -1, -1)
+    k = min(k, pts.shape[1])
+    d = torch.cat([hand.signed_distance(st, pts[:, i:i + chunk]) for i in range(0, pts.shape[1], chunk)], 1)
     idx = d.topk(k, dim=-1, largest=False).indices
-    return cand.gather(1, idx[..., None].expand(-1, -1, 3))
+    return pts.gather(1, idx[..., None].expand(-1, -1, 3))
 
 
-def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0) -> torch.Tensor:
+def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0,
+           align_scale: float = 1.0) -> torch.Tensor:
     w = weights.model_dump()
     total = None
     for name, v in terms.items():
-        k = w.get(name, 0.0) * (pen_scale if name in _PEN_TERMS else 1.0)
+        k = w.get(name, 0.0) * (pen_scale if name in _PEN_TERMS else align_scale if name == "align" else 1.0)
         if k:
             total = k * v if total is None else total + k * v
     return total if total is not None else next(iter(terms.values())) * 0
@@ -217,12 +211,10 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         q[:, active] = qa_
         return q
 
-    use_near = bool(cfg.weights.pen_obj) and len(geom.points) > 0 and cfg.pen_obj_k is not None \
-        and cfg.pen_obj_k < len(geom.points) and cfg.pen_obj_refresh > 0
+    use_pen_obj = bool(cfg.weights.pen_obj) and len(geom.points) > 0
+    use_local = use_pen_obj and cfg.pen_obj_local is not None and cfg.pen_obj_local < len(geom.points)
     near = local = local_off = None
-    use_local = bool(cfg.weights.pen_obj) and not use_near and cfg.pen_obj_local is not None \
-        and cfg.pen_obj_local < len(geom.points)
-
+    warm: dict = {}
     off_all = _off_mask(geom, init)
 
     def local_subset() -> tuple[torch.Tensor, torch.Tensor | None]:
@@ -238,15 +230,14 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         for g, lr in zip(opt.param_groups, base_lr):
             g["lr"] = lr * scale
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
-        if use_near and step % cfg.pen_obj_refresh == 0:
-            near = nearest_object_points(hand, geom.points, pos.detach(), rot.detach(), full_q(qa.detach()),
-                                         cfg.pen_obj_k)
         if use_local and step % cfg.pen_obj_local_refresh == 0:
             local, local_off = local_subset()
+        if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
+            near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
+                                         rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
-                               object_points=near if use_near else None, local_points=local,
-                               local_off=local_off)
-        loss = _total(terms, cfg.weights, pen_scale).sum()
+                               object_points=near, local_points=local, local_off=local_off, warm=warm)
+        loss = _total(terms, cfg.weights, pen_scale, 1.0 - (1.0 - cfg.align_final) * frac).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -262,7 +253,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         st = hand.forward(pos, R, q, with_surface=True)
         terms["pen_depth"] = penetration_hand_into_object(st, geom.sdf, reduce="max")
         if len(geom.points):
-            near = nearest_object_points(hand, geom.points, pos, R, q, cfg.pen_obj_k or len(geom.points))
+            near = nearest_object_points(hand, geom.points, pos, R, q, 16)
             terms["pen_obj_depth"] = penetration_object_into_hand(st, hand, near, reduce="max")
         else:
             terms["pen_obj_depth"] = torch.zeros(B, dtype=dt, device=dev)

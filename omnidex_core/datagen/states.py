@@ -1,7 +1,10 @@
 """Derive the three hand states a validator needs (pregrasp, grasp, squeeze) from optimised grasps.
 
 * grasp: the optimised pose.
-* squeeze (``squeeze_mode="force"``, default): joint targets that make the PD controller press every designated
+* squeeze (``squeeze_mode="cone"``, default): joint targets ``q + J^T f / kp`` with the contacts' equilibrium forces
+  inside friction cones (``wrench.cone_balanced_forces``, tangential parts included), mean normal force
+  ``squeeze_force``: PD control presses the object into balance.
+* ``squeeze_mode="force"``: joint targets that make the PD controller press every designated
   contact into the object with a force along the inward object normal: ``f_k = -F_k n_k``, magnitudes F_k around
   ``squeeze_force`` re-balanced so that the net force and torque of the contact forces vanish (regularised least
   squares, F_k >= 0.3 F), joint torques ``tau = sum_k J_k^T f_k`` (contact Jacobian from torch autograd), and
@@ -31,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
 __all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",
-           "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze"]
+           "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze", "cone_squeeze"]
 
 
 class StatesConfig(BaseModel):
@@ -39,8 +42,10 @@ class StatesConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    squeeze_mode: Literal["force", "depth"] = "force"
+    squeeze_mode: Literal["cone", "force", "depth"] = "cone"
     squeeze_force: float = Field(8.0, ge=0, description="mean contact force of the squeeze (N), force mode")
+    squeeze_mu: float = Field(0.5, ge=0, description="cone mode: friction coefficient the equilibrium forces may "
+                              "use (below the simulators' 0.6, a margin)")
     squeeze_depth: float = Field(0.015, ge=0, description="contacts pushed this far into the object (m), depth mode")
     pregrasp_open: float = Field(0.015, ge=0, description="contacts moved this far out of the object (m)")
     backoff: float = Field(0.005, ge=0, description="wrist back-off along the palm normal (m), also the increment")
@@ -160,6 +165,30 @@ def force_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.T
     return hand.clamp(out)
 
 
+def cone_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                 contact_index: torch.Tensor, points: torch.Tensor, normals: torch.Tensor, active: torch.Tensor,
+                 mean_force: float, mu: float, mask: torch.Tensor | None = None) -> torch.Tensor:
+    """Joint targets (B, n_dof) under which PD control presses the contacts with equilibrium forces inside their
+    friction cones (:func:`omnidex_core.datagen.wrench.cone_balanced_forces`), scaled so the mean normal force is
+    ``mean_force``: ``q_squeeze = q + J^T f / kp``."""
+    from .wrench import cone_balanced_forces
+
+    act = active.nonzero()[:, 0]
+    if len(act) == 0 or contact_index.shape[1] == 0:
+        return q.clone()
+    J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)  # (B, 3K, A)
+    f, _ = cone_balanced_forces(points, normals, mu, mask=mask)
+    a = (f * -normals).sum(-1)  # normal components
+    n_on = (a > 0).sum(-1).clamp_min(1)
+    f = f * (mean_force * n_on / a.sum(-1).clamp_min(1e-9))[:, None, None]
+    tau = (J.transpose(1, 2) @ f.reshape(f.shape[0], -1, 1))[..., 0]  # (B, A)
+    kp = torch.tensor([hand.annotation.gains_for(hand.joint_names[j]).kp for j in act.tolist()],
+                      dtype=q.dtype, device=q.device)
+    out = q.detach().clone()
+    out[:, act] = out[:, act] + tau / kp
+    return hand.clamp(out)
+
+
 @torch.no_grad()
 def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg: StatesConfig | None = None
                   ) -> GraspBatch:
@@ -176,7 +205,11 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     if len(init.target_regions):
         c = region_contacts(st, region_point_index(hand, init.target_regions), init.target_points)
         d_obj, n_obj = object_sdf(sdf, c.points)  # outward object normals at the contacts
-        if cfg.squeeze_mode == "force":
+        if cfg.squeeze_mode == "cone":
+            near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
+            q_sq = cone_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force,
+                                cfg.squeeze_mu, near)
+        elif cfg.squeeze_mode == "force":
             near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
             q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force, near)
         else:

@@ -242,22 +242,36 @@ def signed_distance_torch(points, T_world_geom_inv, kind, params):
     """Signed distance of world points (B, N, 3) to each primitive; returns (B, N, G). Negative inside.
 
     ``T_world_geom_inv`` (B, G, 4, 4) maps world to primitive frame; ``kind`` (G,) 0 box, 1 sphere, 2 cylinder;
-    ``params`` (G, 3) box half extents / sphere radius / cylinder (radius, half length).
+    ``params`` (G, 3) box half extents / sphere radius / cylinder (radius, half length). Each shape's formula runs
+    only on the primitives of that kind, and the frame change is one batched matmul (the hot path of the
+    optimiser's object-into-hand penetration).
     """
     import torch
 
-    q = torch.einsum("bgij,bnj->bngi", T_world_geom_inv[..., :3, :3], points) + T_world_geom_inv[:, None, :, :3, 3]
+    B, G = T_world_geom_inv.shape[:2]
+    A = T_world_geom_inv[..., :3, :3].permute(0, 3, 1, 2).reshape(B, 3, G * 3)  # p @ A = (R_g p) for every g
+    q = (points @ A).view(B, points.shape[1], G, 3) + T_world_geom_inv[:, None, :, :3, 3]
     eps = 1e-12
-    # box
-    d = q.abs() - params[None, None]
-    box = torch.sqrt((d.clamp(min=0) ** 2).sum(-1) + eps) + d.amax(-1).clamp(max=0)
-    sph = torch.sqrt((q ** 2).sum(-1) + eps) - params[None, None, :, 0]
-    rad = torch.sqrt((q[..., :2] ** 2).sum(-1) + eps) - params[None, None, :, 0]
-    ax = q[..., 2].abs() - params[None, None, :, 1]
-    dc = torch.stack([rad, ax], -1)
-    cyl = torch.sqrt((dc.clamp(min=0) ** 2).sum(-1) + eps) + dc.amax(-1).clamp(max=0)
-    k = kind[None, None]
-    return torch.where(k == 0, box, torch.where(k == 1, sph, cyl))
+    parts, order = [], []
+    for k in (0, 1, 2):
+        sel = (kind == k).nonzero()[:, 0]
+        if not len(sel):
+            continue
+        qk, pk = q[:, :, sel], params[sel]
+        if k == 0:  # box
+            d = qk.abs() - pk
+            parts.append(d.clamp(min=0).square().sum(-1).add(eps).sqrt() + d.amax(-1).clamp(max=0))
+        elif k == 1:  # sphere
+            parts.append(qk.square().sum(-1).add(eps).sqrt() - pk[:, 0])
+        else:  # cylinder along z
+            dc = torch.stack([qk[..., :2].square().sum(-1).add(eps).sqrt() - pk[:, 0], qk[..., 2].abs() - pk[:, 1]],
+                             -1)
+            parts.append(dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + dc.amax(-1).clamp(max=0))
+        order.append(sel)
+    out = torch.cat(parts, -1)
+    if len(order) > 1:
+        out = out[..., torch.argsort(torch.cat(order))]
+    return out
 
 
 def hull_distance_torch(points, T_world_hull_inv, planes):

@@ -169,8 +169,12 @@ class SDFGrid:
         return np.stack([o, o + self.voxel * (np.array(self.shape) - 1)])
 
     # -- queries ---------------------------------------------------------------------------------------------
-    def __call__(self, points: "torch.Tensor", exact_outside: bool = True) -> SDFQuery:
-        """Signed distance and its gradient at ``points`` ``(..., 3)`` (same device/dtype out)."""
+    def __call__(self, points: "torch.Tensor", exact_outside: bool = True, grad_differentiable: bool = False
+                 ) -> SDFQuery:
+        """Signed distance and its gradient at ``points`` ``(..., 3)`` (same device/dtype out).
+
+        The distance is differentiable w.r.t. ``points``; the gradient (the outward normal direction) too with
+        ``grad_differentiable=True`` (inside the grid: the trilinear field's second derivatives)."""
         import torch
 
         pts = torch.as_tensor(points)
@@ -178,7 +182,7 @@ class SDFGrid:
             raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
         batch = pts.shape[:-1]
         flat = pts.reshape(-1, 3)
-        d, g = self._trilinear(flat)
+        d, g = self._trilinear(flat, grad_differentiable)
         out = self._outside_mask(flat)
         if out.any():
             d, g = self._fill_outside(flat, out, d, g, exact_outside)
@@ -194,7 +198,10 @@ class SDFGrid:
         g = (flat.detach().to(self.values.device, torch.float32) - self.origin) / self.voxel
         return ((g < 0) | (g > self._upper)).any(-1)
 
-    def _trilinear(self, flat: "torch.Tensor") -> tuple["torch.Tensor", "torch.Tensor"]:
+    def _trilinear(self, flat: "torch.Tensor", grad_differentiable: bool = False
+                   ) -> tuple["torch.Tensor", "torch.Tensor"]:
+        import contextlib
+
         import torch
 
         p = flat.to(self.values.device, torch.float32)
@@ -215,7 +222,7 @@ class SDFGrid:
         c0 = c00 + (c10 - c00) * fy
         c1 = c01 + (c11 - c01) * fy
         d = c0 + (c1 - c0) * fz
-        with torch.no_grad():
+        with contextlib.nullcontext() if grad_differentiable else torch.no_grad():
             gx = ((1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010)
                   + (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011))
             gy = (c10 - c00) * (1 - fz) + (c11 - c01) * fz
