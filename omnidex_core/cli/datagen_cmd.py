@@ -87,7 +87,7 @@ def attach(app: typer.Typer) -> None:
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
-                                            "method's: 150 ours, 6000 DexGraspNet)."),
+                                            "method's: 300 ours, 6000 DexGraspNet)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""

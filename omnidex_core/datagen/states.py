@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
 __all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",
-           "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze", "cone_squeeze"]
+           "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze", "cone_squeeze", "press_targets"]
 
 
 class StatesConfig(BaseModel):
@@ -151,13 +151,19 @@ def force_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.T
                   mean_force: float, mask: torch.Tensor | None = None) -> torch.Tensor:
     """Joint targets (B, n_dof) under which PD control presses the contacts with balanced inward forces
     (``mask`` (B, K): the contacts that press, see :func:`balanced_forces`)."""
+    F = balanced_forces(points, normals, mean_force, mask=mask)
+    return press_targets(hand, wrist_pos, wrist_rot, q, contact_index, -(F[..., None] * normals), active)
+
+
+def press_targets(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                  contact_index: torch.Tensor, forces: torch.Tensor, active: torch.Tensor) -> torch.Tensor:
+    """Joint targets ``q + J^T f / kp`` (B, n_dof), clamped to the limits: with the fingers stopped by the object,
+    PD control then applies ``forces`` (B, K, 3, on the object) at the contacts ``contact_index`` (B, K)."""
     act = active.nonzero()[:, 0]
     if len(act) == 0 or contact_index.shape[1] == 0:
         return q.clone()
     J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)  # (B, 3K, A)
-    F = balanced_forces(points, normals, mean_force, mask=mask)
-    f = -(F[..., None] * normals)  # force the hand applies on the object (inward)
-    tau = (J.transpose(1, 2) @ f.reshape(f.shape[0], -1, 1))[..., 0]  # (B, A)
+    tau = (J.transpose(1, 2) @ forces.reshape(forces.shape[0], -1, 1))[..., 0]  # (B, A)
     kp = torch.tensor([hand.annotation.gains_for(hand.joint_names[j]).kp for j in act.tolist()],
                       dtype=q.dtype, device=q.device)
     out = q.detach().clone()
@@ -173,20 +179,13 @@ def cone_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Te
     ``mean_force``: ``q_squeeze = q + J^T f / kp``."""
     from .wrench import cone_balanced_forces
 
-    act = active.nonzero()[:, 0]
-    if len(act) == 0 or contact_index.shape[1] == 0:
+    if contact_index.shape[1] == 0:
         return q.clone()
-    J = contact_jacobian(hand, wrist_pos, wrist_rot, q, contact_index, active)  # (B, 3K, A)
     f, _ = cone_balanced_forces(points, normals, mu, mask=mask)
     a = (f * -normals).sum(-1)  # normal components
     n_on = (a > 0).sum(-1).clamp_min(1)
     f = f * (mean_force * n_on / a.sum(-1).clamp_min(1e-9))[:, None, None]
-    tau = (J.transpose(1, 2) @ f.reshape(f.shape[0], -1, 1))[..., 0]  # (B, A)
-    kp = torch.tensor([hand.annotation.gains_for(hand.joint_names[j]).kp for j in act.tolist()],
-                      dtype=q.dtype, device=q.device)
-    out = q.detach().clone()
-    out[:, act] = out[:, act] + tau / kp
-    return hand.clamp(out)
+    return press_targets(hand, wrist_pos, wrist_rot, q, contact_index, f, active)
 
 
 @torch.no_grad()
