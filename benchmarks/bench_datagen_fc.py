@@ -6,6 +6,9 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP. Fix
 
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
 direction), mean optimised penetration (hand samples in the object SDF) and mean |sdf| per designated region.
+At the end: MuJoCo's contact depth at the grasp state, how many failures already moved the object past the
+protocol's limits during pregrasp -> grasp -> squeeze (before any disturbance), and success by the grasps'
+friction-cone wrench residual (``energies["wrench"]``).
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
+from omnidex_core.sim.protocols import quat_angle_deg  # noqa: E402
 from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
 
 
@@ -43,6 +47,9 @@ def main() -> None:
     tot = ok = match = 0
     pens: list[float] = []
     t_opt = 0.0
+    mj_depth: list[float] = []
+    squeeze_moved = squeeze_shifted = fails = 0
+    by_residual: list[tuple[float, bool]] = []
     for on in objs:
         asset = lib.load(on)
         scene = SimScene(hand, asset.name, asset.convex_pieces(), proto.physics)
@@ -68,6 +75,19 @@ def main() -> None:
                                        (batch.pregrasp, batch.grasp, batch.squeeze)))
                 r = proto.run(backend, scene, states)
                 ok += r.success
+                mj_depth.append(r.penetration_grasp.hand_object if r.penetration_grasp else float("nan"))
+                if "wrench" in res.energies:
+                    by_residual.append((float(res.energies["wrench"][i]), bool(r.success)))
+                if not r.success and r.prefilter_passed:  # replay the closing alone: did it move the object?
+                    fails += 1
+                    backend.reset(states.pregrasp)
+                    start = backend.object_pose()
+                    proto._move(backend, states.pregrasp, states.grasp, proto.waypoints, proto.steps_per_waypoint)
+                    proto._move(backend, states.grasp, states.squeeze, proto.waypoints, proto.steps_per_waypoint)
+                    now = backend.object_pose()
+                    moved, turned = np.linalg.norm(now.pos - start.pos), quat_angle_deg(start.quat, now.quat)
+                    squeeze_moved += bool(moved >= proto.max_translation_m or turned >= proto.max_rotation_deg)
+                    squeeze_shifted += bool(moved > 0.01 or turned > 10.0)
                 match += set(sem.contact_fingers[i]) == set(cfg.active_fingers)
                 marks.append("P" if not r.prefilter_passed else "." if r.success else r.directions[-1].direction)
             tot += len(marks)
@@ -80,6 +100,15 @@ def main() -> None:
     print(f"TOTAL fc {ok}/{tot} = {ok / max(tot, 1):.2f}  mean pen {1000 * np.mean(pens):.3f} mm  "
           f"realised fingers == intended {match / max(tot, 1):.2f}  optimise {1000 * t_opt / max(tot, 1):.0f} ms/grasp "
           f"(batches of {B})")
+    print(f"MuJoCo contact depth at the grasp state: mean {1000 * np.nanmean(mj_depth):.2f} mm; failures whose "
+          f"closing alone (no disturbance) moved the object > 1 cm or > 10 deg: {squeeze_shifted}/{fails}, past the "
+          f"limits (5 cm / 15 deg): {squeeze_moved}/{fails}")
+    if by_residual:
+        res_arr = np.array(by_residual)
+        bins = [0, 1e-4, 1e-3, 1e-2, 1e-1, 1.01]
+        print("success by wrench residual: " + "  ".join(
+            f"[{lo:g},{hi:g}) {int(m.sum())}: {res_arr[m, 1].mean():.2f}" for lo, hi in zip(bins, bins[1:])
+            for m in [(res_arr[:, 0] >= lo) & (res_arr[:, 0] < hi)] if m.any()))
 
 
 if __name__ == "__main__":
