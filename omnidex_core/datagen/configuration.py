@@ -74,9 +74,6 @@ REACH_CLEARANCE = 0.008  # m, = the initial-pose sampler's default clearance
 MIN_FRACTION = 0.05  # a part fits when at least this fraction of its thickness samples lies in the window
 _THICKNESS_SAMPLES = 384
 
-# Designate one contact region per hand link (see _one_per_link); False = every KB-named region of each link.
-ONE_REGION_PER_LINK = False
-
 _thickness_cache: dict[tuple[str, str], np.ndarray] = {}
 _hand_cache: dict[tuple[int, str], Any] = {}
 
@@ -398,32 +395,12 @@ def _structure(t: "GraspType", hand: "HandModel") -> dict[str, Any]:
     for i in (first, second):
         if i not in regions:
             regions.append(i)
-    if ONE_REGION_PER_LINK:
-        regions = _one_per_link(hand, regions, (first, second), opposition)
     spread = opposition == "side" and bool(vf1) and vf1[0] != "thumb" and "palm" not in vf1
     out = dict(spread=spread, mapping=m, note=ft.note, pose=pose, fingers=tuple(fingers), links=links,
                regions=tuple(sorted(set(regions))), primary=(first, second), palm_contact=palm_contact,
                opposition="palm" if "palm" in vf1 else opposition)
     _hand_cache[key] = out
     return out
-
-
-def _one_per_link(hand: "HandModel", regions: list[int], primary: tuple[int, int], opposition: str) -> list[int]:
-    """One designated region per hand link (the palm included): the primary region where the link has one, else
-    the region kind that faces the object for the opposition (side for side opposition, pad otherwise; the
-    first such region), so no link is asked to touch with its pad and its side at once (unreachable targets
-    leave fingers hovering mm off the surface and pushing the object during the approach)."""
-    regs = hand.meta.regions
-    pref = ("side", "pad", "tip", "palm") if opposition == "side" else ("pad", "tip", "side", "palm")
-    by_link: dict[str, list[int]] = {}
-    for i in regions:
-        by_link.setdefault(regs[i].link, []).append(i)
-    out = []
-    for cand in by_link.values():
-        prim = [i for i in cand if i in primary]
-        out.append(prim[0] if prim else min(cand, key=lambda i: (pref.index(regs[i].kind)
-                                                                 if regs[i].kind in pref else 9, i)))
-    return sorted(out)
 
 
 def joint_fingers(hand: "HandModel") -> list[str | None]:

@@ -14,7 +14,7 @@ Semantic contact alignment (the paper's term), per designated contact region k w
 
 * ``c_k = argmin_{p in P_k} |p - t_k|``: the region point closest to its target (selection re-done every step,
   so a region may roll over the target rather than being glued to one sampled point);
-* ``align = sum_k relu(|c_k - t_k| - tol)``  pulls the region onto its target (``align_tolerance``, default 0);
+* ``align = sum_k |c_k - t_k|``  pulls the region onto its target;
 * ``touch = sum_k |sdf(c_k) - margin|``   makes that point lie on the surface, ``margin`` outside it (lets it slide
   to a reachable spot near the target when the exact target cannot be reached without penetrating);
 * ``normal = sum_k (1 + n_hand(c_k) . n_obj(c_k)) / 2``  the region's outward normal opposes the object's outward
@@ -66,8 +66,6 @@ class EnergyWeights(BaseModel):
                             "relu(off_part_delta - hand distance) (m): keeps the hand's contacts on the intended "
                             "part so the realised affordance vote matches it")
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
-    align_tolerance: float = Field(0.0, ge=0, description="m: align counts only the distance beyond this (a "
-                                   "region within it of its target is not pulled further)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
                           "touches without overlap and the squeeze closes the gap")
@@ -160,14 +158,14 @@ class AlignmentTerms(NamedTuple):
 
 
 def contact_alignment(state: "HandState", region_index: tuple[Tensor, Tensor], targets: Tensor,
-                      sdf: "SDFGrid", normals_differentiable: bool = False, margin: float = 0.0,
-                      align_tolerance: float = 0.0) -> AlignmentTerms:
+                      sdf: "SDFGrid", normals_differentiable: bool = False, margin: float = 0.0
+                      ) -> AlignmentTerms:
     """Semantic contact alignment of the designated regions to their target object points (see module doc).
 
     region_index: from ``region_point_index(hand, init.target_regions)``; targets: (B, K, 3) object points."""
     c = region_contacts(state, region_index, targets)
     d, n_obj = object_sdf(sdf, c.points, normals_differentiable)
-    align = torch.relu((c.points - targets).square().sum(-1).add(1e-10).sqrt() - align_tolerance).sum(-1)
+    align = (c.points - targets).square().sum(-1).add(1e-10).sqrt().sum(-1)
     touch = (d - margin).abs().sum(-1)
     normal = ((1.0 + (c.normals * n_obj.detach()).sum(-1)) * 0.5).sum(-1)
     return AlignmentTerms(align, touch, normal, c, n_obj, d)

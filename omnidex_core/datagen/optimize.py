@@ -54,8 +54,6 @@ class OptimConfig(BaseModel):
     lr_final: float = Field(0.1, gt=0, le=1, description="final learning rate as a fraction of the initial")
     pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
     pen_ramp_start: float = Field(0.1, ge=0, le=1)
-    align_final: float = Field(1.0, ge=0, le=1, description="the align weight falls linearly to this fraction of "
-                               "its value over the steps: targets guide the start, contact physics the end")
     weights: EnergyWeights = Field(default_factory=EnergyWeights)
     n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
                                  "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
@@ -116,7 +114,7 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     terms: dict[str, torch.Tensor] = {}
     if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc or w.wrench):
         al = contact_alignment(st, ridx, init.target_points, geom.sdf, normals_differentiable=w.wrench > 0,
-                               margin=w.margin, align_tolerance=w.align_tolerance)
+                               margin=w.margin)
         terms.update(align=al.align, touch=al.touch, normal=al.normal)
         if w.dfc:
             terms["dfc"] = dfc(al.contacts.points, al.object_normals.detach())
@@ -167,12 +165,11 @@ def nearest_object_points(hand: "HandModel", points: torch.Tensor, wrist_pos: to
     return pts.gather(1, idx[..., None].expand(-1, -1, 3))
 
 
-def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0,
-           align_scale: float = 1.0) -> torch.Tensor:
+def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0) -> torch.Tensor:
     w = weights.model_dump()
     total = None
     for name, v in terms.items():
-        k = w.get(name, 0.0) * (pen_scale if name in _PEN_TERMS else align_scale if name == "align" else 1.0)
+        k = w.get(name, 0.0) * (pen_scale if name in _PEN_TERMS else 1.0)
         if k:
             total = k * v if total is None else total + k * v
     return total if total is not None else next(iter(terms.values())) * 0
@@ -237,7 +234,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm)
-        loss = _total(terms, cfg.weights, pen_scale, 1.0 - (1.0 - cfg.align_final) * frac).sum()
+        loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()

@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel, HandState
     from ..objects.asset import ObjectAsset
 
-__all__ = ["DEFAULT_DELTA", "ContactMap", "link_signed_distance", "contact_map", "realised_semantics",
+__all__ = ["DEFAULT_DELTA", "ContactMap", "contact_map", "realised_semantics",
            "state_from_qpos"]
 
 DEFAULT_DELTA = 0.003  # m: an object point within 3 mm of a link is in contact with it
@@ -46,11 +46,6 @@ class ContactMap:
     def in_contact(self) -> torch.Tensor:
         """(B, N) bool."""
         return self.link >= 0
-
-
-def link_signed_distance(hand: "HandModel", state: "HandState", points: torch.Tensor) -> torch.Tensor:
-    """Signed distance of world points (B, N, 3) to each hand link -> (B, N, L); see HandModel.link_signed_distance."""
-    return hand.link_signed_distance(state, points)
 
 
 def state_from_qpos(hand: "HandModel", qpos: torch.Tensor, with_surface: bool = True) -> "HandState":
@@ -77,7 +72,7 @@ def contact_map(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatch | tor
     pts = torch.as_tensor(s.points, dtype=hand.dtype, device=hand.device)
     st = state_from_qpos(hand, qpos, with_surface=False)
     B = qpos.shape[0]
-    d = link_signed_distance(hand, st, pts[None].expand(B, -1, -1))
+    d = hand.link_signed_distance(st, pts[None].expand(B, -1, -1))
     dmin, link = d.min(-1)
     link = torch.where(dmin < delta, link, torch.full_like(link, -1))
     finger = torch.where(link >= 0, _finger_of_link(hand)[link.clamp_min(0)], torch.full_like(link, -1))

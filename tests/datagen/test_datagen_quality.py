@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from omnidex_core.datagen.configuration import _one_per_link, f_config
+from omnidex_core.datagen.configuration import f_config
 from omnidex_core.datagen.contacts import _exposed, sample_primary_contacts
 from omnidex_core.datagen.energies import off_part_contact
 from omnidex_core.datagen.states import balanced_forces
@@ -42,22 +42,6 @@ def test_pinches_on_a_mug_body_avoid_the_cavity():
     off = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(2), exposure_m=0.0)
     pts0, nrm0 = off.points.double().numpy().reshape(-1, 3), off.normals.double().numpy().reshape(-1, 3)
     assert not _exposed(asset, pts0, nrm0, 0.025).all()  # without the rule some contacts sit in the cavity
-
-
-def test_one_region_per_link_keeps_the_primaries_and_every_finger():
-    # configuration.ONE_REGION_PER_LINK (off by default) reduces each link's designated regions to one
-    leap, asset = hand("leap"), obj("box_001")
-    regs = leap.meta.regions
-    for t in (3, 7, 14, 16, 19, 27, 32):
-        cfg = f_config(t, leap, asset, np.random.default_rng(0))
-        kept = _one_per_link(leap, list(cfg.contact_regions), cfg.primary_regions, cfg.opposition)
-        links = [regs[i].link for i in kept]
-        assert len(links) == len(set(links)), (t, [regs[i].name for i in kept])
-        assert set(cfg.primary_regions) <= set(kept) <= set(cfg.contact_regions)
-        assert {regs[i].finger for i in kept} == {regs[i].finger for i in cfg.contact_regions}
-        if cfg.opposition != "side":  # a pad-opposition link touches with its pad, not its side
-            assert all(regs[i].kind != "side" or i in cfg.primary_regions for i in kept
-                       if any(regs[j].link == regs[i].link and regs[j].kind == "pad" for j in cfg.contact_regions))
 
 
 def test_off_part_contact_counts_only_other_parts_near_the_hand():

@@ -10,7 +10,7 @@ import trimesh
 
 from optim_scenes import pinch_init, region_id
 
-from omnidex_core.datagen.semantics import contact_map, link_signed_distance, realised_semantics
+from omnidex_core.datagen.semantics import contact_map, realised_semantics
 from omnidex_core.datagen.states import to_qpos
 from omnidex_core.datagen.types import GraspBatch
 from omnidex_core.objects.asset import ObjectAsset, PartInfo
@@ -71,11 +71,3 @@ def test_contact_map_labels_points_with_link_and_finger(leap, pinched):
     assert (cm.finger[0][near & on_thumb_side] == thumb).all()
     assert (cm.finger[0][near & ~on_thumb_side] == leap.fingers.index("index")).all()
     assert not cm.in_contact[1].any()
-
-
-def test_per_link_distance_agrees_with_the_hand_signed_distance(leap):
-    st = leap.forward(None, None, leap.pose("power_pregrasp")[None])
-    pts = torch.randn(1, 200, 3, generator=torch.Generator().manual_seed(0)) * 0.05
-    d = link_signed_distance(leap, st, pts)
-    assert d.shape == (1, 200, len(leap.link_names))
-    assert torch.allclose(d.amin(-1), leap.signed_distance(st, pts), atol=1e-6)
