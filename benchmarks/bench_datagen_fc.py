@@ -32,7 +32,6 @@ from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
-from omnidex_core.sim.protocols import quat_angle_deg  # noqa: E402
 from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
 
 
@@ -80,14 +79,11 @@ def main() -> None:
                     by_residual.append((float(res.energies["wrench"][i]), bool(r.success)))
                 if not r.success and r.prefilter_passed:  # replay the closing alone: did it move the object?
                     fails += 1
-                    backend.reset(states.pregrasp)
-                    start = backend.object_pose()
-                    proto._move(backend, states.pregrasp, states.grasp, proto.waypoints, proto.steps_per_waypoint)
-                    proto._move(backend, states.grasp, states.squeeze, proto.waypoints, proto.steps_per_waypoint)
+                    start = proto.close(backend, states)
                     now = backend.object_pose()
-                    moved, turned = np.linalg.norm(now.pos - start.pos), quat_angle_deg(start.quat, now.quat)
-                    squeeze_moved += bool(moved >= proto.max_translation_m or turned >= proto.max_rotation_deg)
-                    squeeze_shifted += bool(moved > 0.01 or turned > 10.0)
+                    squeeze_moved += proto.moved_too_far(start, now)
+                    squeeze_shifted += proto.model_copy(update=dict(max_translation_m=0.01, max_rotation_deg=10.0)
+                                                        ).moved_too_far(start, now)
                 match += set(sem.contact_fingers[i]) == set(cfg.active_fingers)
                 marks.append("P" if not r.prefilter_passed else "." if r.success else r.directions[-1].direction)
             tot += len(marks)

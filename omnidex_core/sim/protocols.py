@@ -99,6 +99,20 @@ class FCProtocol(BaseModel, Protocol):
     def physics(self) -> PhysicsSettings:
         return self.physics_settings
 
+    def close(self, backend: SimBackend, grasp: GraspStates) -> Pose:
+        """From a reset at the pregrasp, close the hand (pregrasp -> grasp -> squeeze) as every direction's test
+        does; returns the object's pose at the reset (the reference of the displacement limits)."""
+        backend.reset(grasp.pregrasp)
+        start = backend.object_pose()
+        self._move(backend, grasp.pregrasp, grasp.grasp, self.waypoints, self.steps_per_waypoint)
+        self._move(backend, grasp.grasp, grasp.squeeze, self.waypoints, self.steps_per_waypoint)
+        return start
+
+    def moved_too_far(self, start: Pose, now: Pose) -> bool:
+        """Whether the object moved past the protocol's translation or rotation limit (or diverged)."""
+        trans, rot = _displacement(start, now)
+        return trans >= self.max_translation_m or rot >= self.max_rotation_deg or not np.isfinite(trans)
+
     def run(self, backend: SimBackend, scene: SimScene, grasp: GraspStates) -> ValidationResult:
         backend.reset(grasp.grasp)
         pen_grasp = backend.penetration()
@@ -115,17 +129,15 @@ class FCProtocol(BaseModel, Protocol):
         dt = self.physics.timestep
         n_checks = max(1, int(round(self.hold_s / (self.check_every * dt))))
         for name, direction in DIRECTIONS.items():
-            backend.reset(grasp.pregrasp)
-            start = backend.object_pose()
-            self._move(backend, grasp.pregrasp, grasp.grasp, self.waypoints, self.steps_per_waypoint)
-            self._move(backend, grasp.grasp, grasp.squeeze, self.waypoints, self.steps_per_waypoint)
+            start = self.close(backend, grasp)
             backend.set_object_force(force * np.asarray(direction))
             passed, trans, rot, t = True, 0.0, 0.0, 0.0
             for k in range(n_checks):
                 backend.step(self.check_every)
                 t = (k + 1) * self.check_every * dt
-                trans, rot = _displacement(start, backend.object_pose())
-                if trans >= self.max_translation_m or rot >= self.max_rotation_deg or not np.isfinite(trans):
+                now = backend.object_pose()
+                trans, rot = _displacement(start, now)
+                if self.moved_too_far(start, now):
                     passed = False
                     break
             backend.set_object_force(np.zeros(3))
