@@ -24,7 +24,8 @@ def _print_summary(summary: dict) -> None:
             if p["n"] == 0:
                 continue
             console.print(f"  {p['a']} vs {p['b']}: agreement {100 * p['agreement']:.1f} % "
-                          f"(kappa {p['kappa']:.2f}, n={p['n']}); {p['n_disagreements']} disagree"
+                          f"(kappa {p['kappa']:.2f}, n={p['n']}); {p['n_disagreements']} disagree "
+                          f"(only {p['a']} holds {p['only_a_holds']}, only {p['b']} holds {p['only_b_holds']})"
                           + (f": {', '.join(p['disagreements'])}" if p["disagreements"] else ""))
 
 

@@ -35,6 +35,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from torch import Tensor
 
 from .dfc import dfc_energy
+from .wrench import cone_balanced_forces, wrench_residual
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel, HandState
@@ -185,8 +186,6 @@ def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm
     components); the gradient moves the contact points and, through ``object_normals`` when they are
     differentiable, turns the contacts' normals towards equilibrium. ``warm``: a dict kept across optimiser steps;
     the previous step's forces warm-start the solve (``warm_iters`` iterations instead of 100)."""
-    from .wrench import cone_balanced_forces, wrench_residual
-
     prev = warm.get("f") if warm is not None else None
     if prev is not None and prev.shape != points.shape:
         prev = None

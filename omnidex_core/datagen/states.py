@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .energies import object_sdf, penetration_hand_into_object, region_contacts, region_point_index
 from .types import GraspBatch, OptimResult
+from .wrench import cone_balanced_forces
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
@@ -177,8 +178,6 @@ def cone_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Te
     """Joint targets (B, n_dof) under which PD control presses the contacts with equilibrium forces inside their
     friction cones (:func:`omnidex_core.datagen.wrench.cone_balanced_forces`), scaled so the mean normal force is
     ``mean_force``: ``q_squeeze = q + J^T f / kp``."""
-    from .wrench import cone_balanced_forces
-
     if contact_index.shape[1] == 0:
         return q.clone()
     f, _ = cone_balanced_forces(points, normals, mu, mask=mask)

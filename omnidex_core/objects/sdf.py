@@ -18,6 +18,7 @@ Usage::
 
 from __future__ import annotations
 
+import contextlib
 import io
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -200,8 +201,6 @@ class SDFGrid:
 
     def _trilinear(self, flat: "torch.Tensor", grad_differentiable: bool = False
                    ) -> tuple["torch.Tensor", "torch.Tensor"]:
-        import contextlib
-
         import torch
 
         p = flat.to(self.values.device, torch.float32)

@@ -193,6 +193,7 @@ def validation_summary(path: str | os.PathLike[str], sims: Iterable[str] | None 
                 pairs.append({"a": a, "b": b, "n": len(common),
                               "agreement": float(np.mean(va == vb)) if common else None,
                               "kappa": cohen_kappa(va, vb) if common else None,
-                              "disagreements": differ[:max_examples], "n_disagreements": len(differ)})
+                              "disagreements": differ[:max_examples], "n_disagreements": len(differ),
+                              "only_a_holds": int((va & ~vb).sum()), "only_b_holds": int((vb & ~va).sum())})
         out[proto] = {"sims": sims_out, "agreement": pairs}
     return out

@@ -53,3 +53,19 @@ def test_cohen_kappa_known_values():
     assert cohen_kappa(a, ~a) == -1.0
     b = np.array([1, 0, 0, 0, 1, 0], bool)  # po = 5/6, pe = 0.5*(1/3)+0.5*(2/3) = 0.5 -> kappa = 2/3
     assert abs(cohen_kappa(a, b) - 2 / 3) < 1e-12
+
+
+def test_summary_splits_disagreements_by_which_simulator_holds(tmp_path):
+    from omnidex_core.sim.validate import validation_summary
+
+    store = DatasetStore.create(tmp_path / "agree")
+    a = [True, True, True, False, False, True]
+    b = [True, False, False, True, False, True]
+    for sim, verdicts in (("mujoco", a), ("sapien", b)):
+        store.write_unit(validation_table(sim, "fc"), "u0",
+                         [{"grasp_id": f"g{i}", "success": v} for i, v in enumerate(verdicts)])
+    (pair,) = validation_summary(store.root)["fc"]["agreement"]
+    assert (pair["a"], pair["b"], pair["n"]) == ("mujoco", "sapien", 6)
+    assert pair["agreement"] == 0.5 and pair["n_disagreements"] == 3
+    assert (pair["only_a_holds"], pair["only_b_holds"]) == (2, 1)
+    assert pair["disagreements"] == ["g1", "g2", "g3"]
