@@ -94,3 +94,10 @@ def pinch_init(hand, asset: ObjectAsset, center, axis, approach, regions=("thumb
 def _prefixes(fingers):
     table = {"index": "if_", "middle": "mf_", "ring": "rf_", "thumb": "th_"}
     return [table[f] for f in fingers if f in table]
+
+
+def palm_at(hand, offset):
+    """The hand in its open pose with its palm centre at ``offset`` (1, 3) (object frame, with_surface)."""
+    q = hand.pose("open")[None]
+    palm = hand.palm_frame(hand.forward(None, None, q))[0]
+    return hand.forward(-palm + torch.tensor([offset], dtype=palm.dtype), None, q)

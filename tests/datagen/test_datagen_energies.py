@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from optim_scenes import pinch_init
+from optim_scenes import palm_at, pinch_init
 
 from omnidex_core.datagen.energies import (EnergyWeights, contact_alignment, dexgraspnet_energy, joint_limits,
                                            penetration_hand_into_object, penetration_object_into_hand,
@@ -19,14 +19,8 @@ def geom(box):
     return object_geometry(box, 256)
 
 
-def _palm_at(leap, offset):
-    q = leap.pose("open")[None]
-    palm = leap.palm_frame(leap.forward(None, None, q))[0]
-    return leap.forward(-palm + torch.tensor([offset]), None, q)
-
-
 def test_hand_inside_object_penetrates_and_far_hand_does_not(leap, geom):
-    inside, far = _palm_at(leap, [0.0, 0.0, 0.0]), _palm_at(leap, [0.0, 0.0, 0.5])
+    inside, far = palm_at(leap, [0.0, 0.0, 0.0]), palm_at(leap, [0.0, 0.0, 0.5])
     assert penetration_hand_into_object(inside, geom.sdf, reduce="max").item() > 0.005
     assert penetration_hand_into_object(inside, geom.sdf, k=64).item() > 0.01
     assert penetration_object_into_hand(inside, leap, geom.points).item() > 0.01
@@ -36,7 +30,7 @@ def test_hand_inside_object_penetrates_and_far_hand_does_not(leap, geom):
 
 
 def test_topk_penetration_matches_the_full_sum_when_few_points_penetrate(leap, geom):
-    st = _palm_at(leap, [0.0, 0.0, 0.028])  # palm just dipping into the box top
+    st = palm_at(leap, [0.0, 0.0, 0.028])  # palm just dipping into the box top
     full = penetration_hand_into_object(st, geom.sdf)
     assert full.item() > 0
     assert torch.allclose(penetration_hand_into_object(st, geom.sdf, k=256), full)

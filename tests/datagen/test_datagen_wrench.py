@@ -8,6 +8,8 @@ import math
 import pytest
 import torch
 
+from optim_scenes import palm_at
+
 from omnidex_core.datagen.energies import (object_sdf, penetration_hand_into_object, penetration_object_into_hand,
                                            wrench_balance)
 from omnidex_core.datagen.optimize import nearest_object_points, object_geometry
@@ -59,14 +61,14 @@ def test_wrench_term_gradient_turns_contacts_towards_equilibrium(box):
     assert before.item() > 0.1
     before.sum().backward()
     assert pts.grad is not None and torch.isfinite(pts.grad).all() and pts.grad.abs().sum() > 0
+    with torch.no_grad():  # a 1 mm step down the gradient lowers the residual
+        moved = pts - 0.001 * pts.grad / pts.grad.norm()
+        assert wrench_balance(moved, object_sdf(geom.sdf, moved)[1]).item() < before.item()
 
 
 def test_margin_counts_contacts_closer_than_it_as_penetration(leap, box):
     geom = object_geometry(box, 2048)
-    q = leap.pose("open")[None]
-    palm = leap.palm_frame(leap.forward(None, None, q))[0]
-    top = float(box.bounds[1][2])
-    st = leap.forward(-palm + torch.tensor([[0.0, 0.0, top + 0.0008]]), None, q)  # palm 0.8 mm above the top
+    st = palm_at(leap, [0.0, 0.0, float(box.bounds[1][2]) + 0.0008])  # palm 0.8 mm above the top
     assert penetration_hand_into_object(st, geom.sdf, reduce="max").item() == 0.0
     assert penetration_hand_into_object(st, geom.sdf, reduce="max", margin=0.001).item() > 0.0
     assert penetration_object_into_hand(st, leap, geom.points, reduce="max", margin=0.002).item() > 0.0
