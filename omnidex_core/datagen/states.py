@@ -58,7 +58,7 @@ class StatesConfig(BaseModel):
                                            "grasp path (fractions) that must not penetrate deeper than the grasp")
     path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
-    touch_distance: float | None = Field(None, ge=0, description="force mode: contacts farther than this (m) "
+    touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
 
@@ -203,12 +203,11 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     if len(init.target_regions):
         c = region_contacts(st, region_point_index(hand, init.target_regions), init.target_points)
         d_obj, n_obj = object_sdf(sdf, c.points)  # outward object normals at the contacts
+        near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
         if cfg.squeeze_mode == "cone":
-            near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
             q_sq = cone_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force,
                                 cfg.squeeze_mu, near)
         elif cfg.squeeze_mode == "force":
-            near = None if cfg.touch_distance is None else d_obj.abs() <= cfg.touch_distance
             q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force, near)
         else:
             q_sq = contact_step(hand, pos, R, q, c.index, -cfg.squeeze_depth * n_obj, active, cfg.damping)
