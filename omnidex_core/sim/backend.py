@@ -122,6 +122,16 @@ class SimBackend(ABC):
     def contacts(self, margin: float = 0.0) -> list[Contact]:
         """Hand contacts (with the object or other hand links) with distance below ``margin``."""
 
+    def save_state(self) -> Any | None:
+        """Optional: an opaque snapshot of the whole simulation state from which :meth:`restore_state` continues
+        bit-for-bit as the original would. Backends that cannot restore exactly return None (the default), and
+        protocols then re-simulate from a reset instead."""
+        return None
+
+    def restore_state(self, state: Any) -> None:
+        """Return to a snapshot of :meth:`save_state` (only called with a non-None snapshot of this backend)."""
+        raise NotImplementedError(f"{self.name} does not restore snapshots")
+
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release simulator resources."""
 

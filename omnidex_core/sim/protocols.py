@@ -101,7 +101,8 @@ class FCProtocol(BaseModel, Protocol):
 
     def close(self, backend: SimBackend, grasp: GraspStates) -> Pose:
         """From a reset at the pregrasp, close the hand (pregrasp -> grasp -> squeeze) as every direction's test
-        does; returns the object's pose at the reset (the reference of the displacement limits)."""
+        does; returns the object's pose at the reset (the reference of the displacement limits). ``run`` closes
+        once per grasp on backends with exact snapshots (:meth:`SimBackend.save_state`), else once per direction."""
         backend.reset(grasp.pregrasp)
         start = backend.object_pose()
         self._move(backend, grasp.pregrasp, grasp.grasp, self.waypoints, self.steps_per_waypoint)
@@ -128,8 +129,15 @@ class FCProtocol(BaseModel, Protocol):
         force = self.force_per_kg * scene.object_mass()
         dt = self.physics.timestep
         n_checks = max(1, int(round(self.hold_s / (self.check_every * dt))))
+        closed = None
         for name, direction in DIRECTIONS.items():
-            start = self.close(backend, grasp)
+            if closed is None:
+                start = self.close(backend, grasp)
+                # every direction starts from the same reset and closing: simulate it once where the backend
+                # can restore the closed state exactly
+                closed = backend.save_state()
+            else:
+                backend.restore_state(closed)
             backend.set_object_force(force * np.asarray(direction))
             passed, trans, rot, t = True, 0.0, 0.0, 0.0
             for k in range(n_checks):

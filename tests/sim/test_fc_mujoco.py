@@ -66,3 +66,46 @@ def test_result_row_is_flat_and_complete(leap, power_grasp):
     for key in ("pos_x", "neg_x", "pos_y", "neg_y", "pos_z", "neg_z"):
         assert row[f"{key}_passed"] is True
         assert np.isfinite(row[f"{key}_translation_m"])
+
+
+class _NoSnapshots:
+    """The MuJoCo backend with snapshots switched off: the protocol then closes the hand again per direction."""
+
+    def __init__(self, backend):
+        self._b = backend
+
+    def save_state(self):
+        return None
+
+    def __getattr__(self, name):
+        return getattr(self._b, name)
+
+
+def test_closing_once_per_grasp_gives_the_per_direction_results_exactly(leap, power_grasp):
+    protocol = get_protocol("fc")
+    scene = SimScene(leap, "cylinder", [cylinder()], protocol.physics)
+    with registry().create("sims", "mujoco") as backend:
+        backend.load(scene)
+        fast = protocol.run(backend, scene, power_grasp)
+        slow = protocol.run(_NoSnapshots(backend), scene, power_grasp)
+    assert fast.success and slow.success and len(fast.directions) == 6
+    for a, b in zip(fast.directions, slow.directions):
+        assert a.direction == b.direction and a.translation_m > 0
+        assert a.translation_m == pytest.approx(b.translation_m, rel=1e-9, abs=1e-12)
+        assert a.rotation_deg == pytest.approx(b.rotation_deg, rel=1e-9, abs=1e-9)
+
+
+def test_restore_state_returns_to_the_snapshot(leap, power_grasp):
+    protocol = get_protocol("fc")
+    scene = SimScene(leap, "cylinder", [cylinder()], protocol.physics)
+    with registry().create("sims", "mujoco") as backend:
+        backend.load(scene)
+        protocol.close(backend, power_grasp)
+        state, pose = backend.save_state(), backend.object_pose()
+        backend.set_object_force(np.array([0.0, 0.0, 50.0]))
+        backend.step(100)
+        assert np.linalg.norm(backend.object_pose().pos - pose.pos) > 0.01
+        backend.restore_state(state)
+        assert np.allclose(backend.object_pose().pos, pose.pos, atol=1e-12)
+        backend.step(50)  # and the applied force went with the snapshot: the object stays in the hand
+        assert np.linalg.norm(backend.object_pose().pos - pose.pos) < 0.005

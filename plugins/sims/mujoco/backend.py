@@ -15,6 +15,7 @@ from omnidex_core.sim.backend import SimBackend, SimScene
 from omnidex_core.sim.types import Contact, HandPose, Penetration, Pose
 
 _PREFIX = "hand/"
+_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 _INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "euler": mujoco.mjtIntegrator.mjINT_EULER,
                 "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT, "rk4": mujoco.mjtIntegrator.mjINT_RK4}
 
@@ -156,6 +157,18 @@ class MujocoBackend(SimBackend):
     def step(self, n: int = 1) -> None:
         mujoco.mj_step(self.model, self.data, nstep=int(n))
 
+    def save_state(self) -> np.ndarray:
+        # the integration state (qpos, qvel, act, warm start, controls, mocap, applied forces, time) determines
+        # the rest of the simulation exactly
+        m, d = self.model, self.data
+        state = np.empty(mujoco.mj_stateSize(m, _STATE))
+        mujoco.mj_getState(m, d, state, _STATE)
+        return state
+
+    def restore_state(self, state: np.ndarray) -> None:
+        mujoco.mj_setState(self.model, self.data, state, _STATE)
+        mujoco.mj_forward(self.model, self.data)
+
     def set_object_force(self, force: np.ndarray) -> None:
         self.data.xfrc_applied[self._obj_body, :3] = np.asarray(force, float)
 
@@ -163,8 +176,9 @@ class MujocoBackend(SimBackend):
         self.model.opt.gravity[:] = np.asarray(gravity, float)
 
     def object_pose(self) -> Pose:
-        d = self.data
-        return Pose(d.xpos[self._obj_body].copy(), d.xquat[self._obj_body].copy())
+        # the free joint's qpos is the body frame now (xpos/xquat lag a step behind after mj_step)
+        q = self.data.qpos[self._obj_qadr:self._obj_qadr + 7]
+        return Pose(q[:3].copy(), q[3:] / np.linalg.norm(q[3:]))
 
     def _link_name(self, body: int) -> str:
         name = self.model.body(body).name
