@@ -3,6 +3,7 @@
 Run:
     python benchmarks/bench_validation.py                       # fc, all installed simulators, 5 repeats
     python benchmarks/bench_validation.py --sims mujoco --repeats 20 --protocol gravity6
+    python benchmarks/bench_validation.py --sims mujoco --steady-stop   # fc ending directions at rest
 
 Grasps: the known-good LEAP power grasp around a 4 cm cylinder (tests/sim/sim_scenes.py; all six directions are
 simulated, 6 x 2.8 s of simulated time for fc) and a failing one (the same grasp with the hand opened; fails in
@@ -28,6 +29,8 @@ def main() -> None:
     ap.add_argument("--sims", nargs="+", default=["mujoco", "pybullet", "sapien"])
     ap.add_argument("--protocol", default="fc", choices=["fc", "gravity6"])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--steady-stop", action="store_true", help="fc: end a direction once the object rests under "
+                    "the load (FCProtocol.steady_stop, an approximation of the full hold)")
     args = ap.parse_args()
 
     import importlib.util
@@ -47,6 +50,8 @@ def main() -> None:
     q_open = hand.pose("open").numpy()
     bad = GraspStates(*(HandPose(s.wrist_pos, s.wrist_quat, q_open) for s in (good.pregrasp, good.grasp, good.squeeze)))
     protocol = get_protocol(args.protocol)
+    if args.steady_stop:
+        protocol = protocol.model_copy(update={"steady_stop": True})
     scene = SimScene(hand, "cylinder", [cylinder()], protocol.physics)
 
     rows = []
@@ -71,7 +76,7 @@ def main() -> None:
         backend.close()
         rows.append((sim, load_s, figures))
 
-    print(f"\nprotocol {args.protocol}, LEAP power grasp on a cylinder, 1 thread "
+    print(f"\nprotocol {args.protocol}{' (steady stop)' if args.steady_stop else ''}, LEAP power grasp on a cylinder, 1 thread "
           f"({os.cpu_count()} CPUs on this machine, shared)")
     print(f"{'sim':10s} {'load s':>7s} | {'good /s':>8s} {'ok':>5s} {'s each':>7s} | "
           f"{'failing /s':>10s} {'ok':>5s} {'s each':>7s}")

@@ -22,7 +22,9 @@ Semantic contact alignment (the paper's term), per designated contact region k w
 
 ``dfc`` is the DFC energy ``||G c||^2`` of the contact points ``c_k`` with the object's outward normals there
 (``omnidex_core.datagen.dfc.dfc_energy``); ``wrench`` the relative net wrench of their best equilibrium forces
-inside friction cones (``wrench.py``). Penetration terms count depths beyond ``-margin`` (hand samples within
+inside friction cones (``wrench.py``); ``resist`` how much of the fc protocol's six 1 N pushes at the object's
+centre of mass the contacts cannot cancel inside their cones (a two-finger pinch whose axis misses the centre of
+mass turns under a push across it). Penetration terms count depths beyond ``-margin`` (hand samples within
 ``margin`` of the object, object samples within ``margin`` of the hand), so a grasp settles touching-not-overlapping.
 """
 
@@ -35,7 +37,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from torch import Tensor
 
 from .dfc import dfc_energy
-from .wrench import cone_balanced_forces, wrench_residual
+from .wrench import DISTURBANCES, cone_balanced_forces, disturbance_forces, wrench_residual
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel, HandState
@@ -59,6 +61,10 @@ class EnergyWeights(BaseModel):
     wrench: float = Field(30.0, ge=0, description="relative net wrench of the region contacts' best equilibrium "
                           "forces inside friction cones (wrench.py), in [0, 1]")
     wrench_mu: float = Field(0.5, ge=0, description="friction coefficient of the wrench term's cones")
+    resist: float = Field(30.0, ge=0, description="mean over the fc protocol's six 1 N pushes at the centre of "
+                          "mass of how much of each the region contacts cannot cancel inside their friction "
+                          "cones (wrench.disturbance_forces), in [0, 1] (0 / 10 / 30 / 100: fc success 58.5 / "
+                          "62 / 66 / 57.5 % on 200 grasps of the optimiser benchmark set)")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
@@ -200,6 +206,33 @@ def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm
     force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)
     w = wrench_residual(points, force)
     return w.square().sum(-1) / a.sum((-1, -2)).square().clamp_min(1e-9)
+
+
+def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, mu: float = 0.5,
+                           warm: dict | None = None, warm_iters: int = 5) -> Tensor:
+    """Mean (B,) over the six fc disturbances of the residual of :func:`wrench.disturbance_forces`: 0 when the
+    contacts can cancel a 1 N push at the centre of mass in every direction. As in :func:`wrench_balance`, the
+    forces are solved without gradient and held in each contact's frame; the gradient moves the contacts."""
+    prev = warm.get("fd") if warm is not None else None
+    if prev is not None and prev.shape[-2:] != points.shape[-2:]:
+        prev = None
+    f, _ = disturbance_forces(points.detach(), object_normals.detach(), com, mu,
+                              iters=200 if prev is None else warm_iters, init=prev)
+    if warm is not None:
+        warm["fd"] = f
+    n0 = -object_normals.detach()[:, None]
+    a = (f * n0).sum(-1, keepdim=True)
+    t = f - a * n0
+    axis = -object_normals[:, None]
+    force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)  # (B, 6, K, 3)
+    dirs = torch.tensor(DISTURBANCES, dtype=points.dtype, device=points.device)
+    o = points.mean(1, keepdim=True)
+    rel = (points - o) / 0.05
+    tc = torch.linalg.cross(((com.to(points) - o[:, 0]) / 0.05)[:, None].expand(-1, 6, 3),
+                            dirs[None].expand(points.shape[0], 6, 3), dim=-1)
+    Fn = force.sum(2) + dirs[None]
+    Tn = torch.linalg.cross(rel[:, None].expand_as(force), force, dim=-1).sum(2) + tc
+    return (Fn.square().sum(-1) + Tn.square().sum(-1)).mean(-1)
 
 
 # -- penetration, limits ---------------------------------------------------------------------------------------

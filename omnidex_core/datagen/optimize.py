@@ -26,7 +26,8 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
-from .energies import (EnergyWeights, contact_alignment, dfc, joint_limits, off_part_contact, wrench_balance,
+from .energies import (EnergyWeights, contact_alignment, dfc, disturbance_resistance, joint_limits, off_part_contact,
+                       wrench_balance,
                        penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index, self_penetration)
 from .types import InitialPoses, OptimResult
@@ -77,12 +78,14 @@ class ObjectGeometry:
     """What the energies need of an object: its SDF grid and surface samples (torch, object frame)."""
 
     def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor,
-                 labels: torch.Tensor | None = None, part_names: tuple[str, ...] = ()):
+                 labels: torch.Tensor | None = None, part_names: tuple[str, ...] = (),
+                 com: torch.Tensor | None = None):
         self.sdf = sdf
         self.points = points  # (N, 3)
         self.normals = normals  # (N, 3)
         self.labels = labels  # (N,) long part index of each sample (asset.part_names order), None = unknown
         self.part_names = tuple(part_names)
+        self.com = com if com is not None else torch.zeros(3, dtype=points.dtype, device=points.device)  # (3,)
 
 
 def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, resolution: int = 96,
@@ -92,7 +95,9 @@ def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, r
     pts = torch.as_tensor(s.points, dtype=dtype, device=device)[:n_points]
     nrm = torch.as_tensor(s.normals, dtype=dtype, device=device)[:n_points]
     lab = torch.as_tensor(s.labels, dtype=torch.long, device=device)[:n_points]
-    return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm, lab, tuple(asset.part_names))
+    com = torch.as_tensor(asset.center_mass, dtype=dtype, device=device)
+    return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm, lab, tuple(asset.part_names),
+                          com)
 
 
 def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
@@ -112,7 +117,7 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
     terms: dict[str, torch.Tensor] = {}
-    if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc or w.wrench):
+    if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc or w.wrench or w.resist):
         al = contact_alignment(st, ridx, init.target_points, geom.sdf, normals_differentiable=w.wrench > 0,
                                margin=w.margin)
         terms.update(align=al.align, touch=al.touch, normal=al.normal)
@@ -120,6 +125,9 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
             terms["dfc"] = dfc(al.contacts.points, al.object_normals.detach())
         if w.wrench:
             terms["wrench"] = wrench_balance(al.contacts.points, al.object_normals, w.wrench_mu, warm)
+        if w.resist:
+            terms["resist"] = disturbance_resistance(al.contacts.points, al.object_normals, geom.com, w.wrench_mu,
+                                                     warm)
     if w.pen:
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k, margin=w.margin)
     if w.pen_obj and len(geom.points):

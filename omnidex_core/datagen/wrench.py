@@ -24,7 +24,11 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-__all__ = ["cone_balanced_forces", "wrench_residual", "project_cone"]
+__all__ = ["cone_balanced_forces", "wrench_residual", "project_cone", "disturbance_forces", "DISTURBANCES"]
+
+#: The six unit disturbance forces of the fc protocol (+x, -x, +y, -y, +z, -z), applied at the centre of mass.
+DISTURBANCES = ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0),
+                (0.0, 0.0, -1.0))
 
 
 def project_cone(f: Tensor, axis: Tensor, mu: float, a_min: float) -> Tensor:
@@ -82,3 +86,50 @@ def cone_balanced_forces(points: Tensor, normals: Tensor, mu: float = 0.5, iters
     w = wrench_residual(points * m + o * (1 - m), f, o[:, 0], length)
     a_sum = (f * axis).sum(-1).sum(-1).clamp_min(1e-9)
     return f, w.square().sum(-1) / a_sum.square()
+
+
+def _project_bounded(f: Tensor, axis: Tensor, mu: float, a_max: float) -> Tensor:
+    f = project_cone(f, axis, mu, 0.0)
+    a = (f * axis).sum(-1, keepdim=True)
+    return torch.where(a > a_max, f * (a_max / a.clamp_min(1e-12)), f)
+
+
+@torch.no_grad()
+def disturbance_forces(points: Tensor, normals: Tensor, com: Tensor, mu: float = 0.5, force: float = 1.0,
+                       a_max: float = 16.0, iters: int = 200, length: float = 0.05, init: Tensor | None = None
+                       ) -> tuple[Tensor, Tensor]:
+    """Contact forces that resist each of the protocol's six disturbances, and how well they can.
+
+    For every direction u of :data:`DISTURBANCES`, forces ``f_k`` inside the friction cones (normal part in
+    ``[0, a_max]`` N) that cancel ``force * u`` applied at ``com`` (object frame):
+
+        minimise  |sum_k f_k + F u|^2 + |sum_k (p_k - o) x f_k / L + (com - o) x F u / L|^2
+
+    points (B, K, 3), OUTWARD normals (B, K, 3), com (3,) or (B, 3). Returns the forces (B, 6, K, 3) and the
+    residual per direction (B, 6) divided by ``force^2`` (0: the contacts can hold that push; 1: as if they were
+    not there). A two-finger pinch whose axis misses the centre of mass cannot cancel the torque about its axis;
+    a balanced wrap resists every direction. ``init`` warm-starts from earlier forces."""
+    B, K, _ = points.shape
+    D = len(DISTURBANCES)
+    dirs = torch.tensor(DISTURBANCES, dtype=points.dtype, device=points.device)
+    axis = -torch.nn.functional.normalize(normals, dim=-1)[:, None].expand(B, D, K, 3)
+    o = points.mean(1)
+    com = com.to(points)
+    com = com.expand(B, 3) if com.dim() == 1 else com
+    rel = ((points - o[:, None]) / length)[:, None].expand(B, D, K, 3)
+    F = force * dirs[None].expand(B, D, 3)
+    T = torch.linalg.cross(((com - o) / length)[:, None].expand(B, D, 3), F, dim=-1)
+    lip = (K * (1 + rel.square().sum(-1).amax(-1)))[..., None, None].clamp_min(1.0)
+    f = torch.zeros_like(axis) if init is None else _project_bounded(init, axis, mu, a_max)
+    y, f_prev = f, f
+    for it in range(iters):
+        Fn = y.sum(2) + F
+        Tn = torch.linalg.cross(rel, y, dim=-1).sum(2) + T
+        grad = Fn[:, :, None] + torch.linalg.cross(Tn[:, :, None].expand_as(rel), rel, dim=-1)
+        f_new = _project_bounded(y - grad / lip, axis, mu, a_max)
+        y = f_new + (it / (it + 3)) * (f_new - f_prev)
+        f_prev = f_new
+    f = f_prev
+    Fn = f.sum(2) + F
+    Tn = torch.linalg.cross(rel, f, dim=-1).sum(2) + T
+    return f, (Fn.square().sum(-1) + Tn.square().sum(-1)) / (force * force)

@@ -94,6 +94,12 @@ class FCProtocol(BaseModel, Protocol):
     max_translation_m: float = 0.05
     max_rotation_deg: float = 15.0
     contact_margin_m: float = 0.002
+    steady_stop: bool = Field(False, description="end a direction early as passed once the object has come to rest "
+                              "under the load: two successive checks each moved it less than steady_m / "
+                              "steady_deg, and moving on at that rate for the rest of the hold stays under the "
+                              "limits (an approximation of the full 2 s hold; off = the benchmark's protocol)")
+    steady_m: float = Field(1e-4, gt=0)
+    steady_deg: float = Field(0.05, gt=0)
 
     @property
     def physics(self) -> PhysicsSettings:
@@ -140,6 +146,7 @@ class FCProtocol(BaseModel, Protocol):
                 backend.restore_state(closed)
             backend.set_object_force(force * np.asarray(direction))
             passed, trans, rot, t = True, 0.0, 0.0, 0.0
+            prev, resting = backend.object_pose(), 0
             for k in range(n_checks):
                 backend.step(self.check_every)
                 t = (k + 1) * self.check_every * dt
@@ -148,6 +155,14 @@ class FCProtocol(BaseModel, Protocol):
                 if self.moved_too_far(start, now):
                     passed = False
                     break
+                if self.steady_stop:
+                    d_trans, d_rot = _displacement(prev, now)
+                    resting = resting + 1 if d_trans < self.steady_m and d_rot < self.steady_deg else 0
+                    left = n_checks - k - 1
+                    if resting >= 2 and trans + left * self.steady_m < self.max_translation_m \
+                            and rot + left * self.steady_deg < self.max_rotation_deg:
+                        break
+                prev = now
             backend.set_object_force(np.zeros(3))
             result.directions.append(DirectionResult(name, passed, trans, rot, t))
             if not passed:

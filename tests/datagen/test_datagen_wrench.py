@@ -10,10 +10,10 @@ import torch
 
 from optim_scenes import palm_at
 
-from omnidex_core.datagen.energies import (object_sdf, penetration_hand_into_object, penetration_object_into_hand,
-                                           wrench_balance)
+from omnidex_core.datagen.energies import (disturbance_resistance, object_sdf, penetration_hand_into_object,
+                                           penetration_object_into_hand, wrench_balance)
 from omnidex_core.datagen.optimize import nearest_object_points, object_geometry
-from omnidex_core.datagen.wrench import cone_balanced_forces, project_cone
+from omnidex_core.datagen.wrench import DISTURBANCES, cone_balanced_forces, disturbance_forces, project_cone
 
 
 def _ring(tilt_deg: float, n: int = 3, r: float = 0.02):
@@ -64,6 +64,32 @@ def test_wrench_term_gradient_turns_contacts_towards_equilibrium(box):
     with torch.no_grad():  # a 1 mm step down the gradient lowers the residual
         moved = pts - 0.001 * pts.grad / pts.grad.norm()
         assert wrench_balance(moved, object_sdf(geom.sdf, moved)[1]).item() < before.item()
+
+
+def test_pinch_through_the_centre_of_mass_resists_every_push_and_one_beside_it_does_not():
+    p = torch.tensor([[[0.03, 0.0, 0.0], [-0.03, 0.0, 0.0]]], dtype=torch.float64)
+    n = torch.tensor([[[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]], dtype=torch.float64)
+    f, res = disturbance_forces(p, n, torch.zeros(3, dtype=torch.float64))
+    assert res.shape == (1, len(DISTURBANCES)) and res.max().item() < 1e-8
+    a = (f * -n[:, None]).sum(-1)  # the forces stay inside the friction cones
+    assert (a >= -1e-9).all() and ((f + a[..., None] * n[:, None]).norm(dim=-1) <= 0.5 * a + 1e-9).all()
+    # centre of mass 4 cm off the pinch axis: a push along z turns the object about the axis (no torsion here)
+    _, res = disturbance_forces(p, n, torch.tensor([0.0, 0.04, 0.0], dtype=torch.float64))
+    assert res[0, :4].max().item() < 1e-8 and res[0, 4:].min().item() > 0.5
+    # one contact pushes but cannot pull
+    _, res = disturbance_forces(p[:, :1], n[:, :1], torch.zeros(3, dtype=torch.float64))
+    assert res[0, 0].item() < 1e-8 and res[0, 1].item() > 0.99
+
+
+def test_resistance_term_gradient_moves_a_pinch_towards_the_centre_of_mass():
+    pts = torch.tensor([[[0.03, 0.02, 0.0], [-0.03, 0.02, 0.0]]], dtype=torch.float64, requires_grad=True)
+    n = torch.tensor([[[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]], dtype=torch.float64)
+    com = torch.zeros(3, dtype=torch.float64)
+    before = disturbance_resistance(pts, n, com)
+    before.sum().backward()
+    assert pts.grad[0, :, 1].min().item() > 0  # descending moves both contacts towards y = 0
+    with torch.no_grad():
+        assert disturbance_resistance(pts - 0.005 * pts.grad / pts.grad.norm(), n, com).item() < before.item()
 
 
 def test_margin_counts_contacts_closer_than_it_as_penetration(leap, box):

@@ -109,3 +109,17 @@ def test_restore_state_returns_to_the_snapshot(leap, power_grasp):
         assert np.allclose(backend.object_pose().pos, pose.pos, atol=1e-12)
         backend.step(50)  # and the applied force went with the snapshot: the object stays in the hand
         assert np.linalg.norm(backend.object_pose().pos - pose.pos) < 0.005
+
+
+def test_steady_stop_keeps_the_verdicts_and_ends_directions_at_rest(leap, power_grasp):
+    full, steady = get_protocol("fc"), FCProtocol(steady_stop=True)
+    held, held_fast = run(leap, power_grasp, full), run(leap, power_grasp, steady)
+    assert held.success and held_fast.success and len(held_fast.directions) == 6
+    # the held object comes to rest well before the 2 s hold ends, and where it rests is where it would stay
+    assert all(d.time_s < full.hold_s for d in held_fast.directions)
+    for a, b in zip(held.directions, held_fast.directions):
+        assert abs(a.translation_m - b.translation_m) < 0.002 and abs(a.rotation_deg - b.rotation_deg) < 1.0
+    open_q = leap.pose("open").numpy()
+    opened = GraspStates(*(HandPose(s.wrist_pos, s.wrist_quat, open_q) for s in
+                           (power_grasp.pregrasp, power_grasp.grasp, power_grasp.squeeze)))
+    assert not run(leap, opened, steady).success
