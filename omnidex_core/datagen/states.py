@@ -58,9 +58,6 @@ class StatesConfig(BaseModel):
                                            "grasp path (fractions) that must not penetrate deeper than the grasp")
     path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
-    close_gaps: float = Field(0.0, ge=0, description="cone / force mode: also move every designated contact this "
-                              "fraction of its gap to the surface inwards (one DLS step), so contacts left off "
-                              "the surface by the optimiser reach it during the squeeze")
     touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
@@ -190,10 +187,6 @@ def cone_squeeze(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Te
     return press_targets(hand, wrist_pos, wrist_rot, q, contact_index, f, active)
 
 
-def init_margin(res: OptimResult) -> float:
-    return 0.001
-
-
 @torch.no_grad()
 def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg: StatesConfig | None = None
                   ) -> GraspBatch:
@@ -218,11 +211,6 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
             q_sq = force_squeeze(hand, pos, R, q, c.index, c.points, n_obj, active, cfg.squeeze_force, near)
         else:
             q_sq = contact_step(hand, pos, R, q, c.index, -cfg.squeeze_depth * n_obj, active, cfg.damping)
-        if cfg.close_gaps > 0 and cfg.squeeze_mode != "depth":
-            gap = (d_obj - init_margin(res)).clamp_min(0.0)
-            q_gap = contact_step(hand, pos, R, q, c.index, -cfg.close_gaps * gap[..., None] * n_obj, active,
-                                 cfg.damping)
-            q_sq = hand.clamp(q_sq + (q_gap - q))
         q_pre = contact_step(hand, pos, R, q, c.index, cfg.pregrasp_open * n_obj, active, cfg.damping)
     else:
         q_sq, q_pre = q.clone(), q.clone()
