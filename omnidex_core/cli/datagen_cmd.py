@@ -88,6 +88,8 @@ def attach(app: typer.Typer) -> None:
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
                                             "method's: 300 ours, 6000 DexGraspNet)."),
+        settle: bool = typer.Option(False, "--settle", help="Store each grasp relative to where the object rests "
+                                    "after one closing in the validation simulator (sim-in-the-loop refinement)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -106,7 +108,7 @@ def attach(app: typer.Typer) -> None:
             st.registry.get("sims", sim)
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
-                             method=method, sim=sim, protocol=protocol,
+                             method=method, sim=sim, protocol=protocol, settle=settle,
                              optim={} if steps is None else {"steps": steps})
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,

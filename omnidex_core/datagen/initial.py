@@ -377,13 +377,14 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
 
 
 def sample_starts(hand: "HandModel", asset: "ObjectAsset", grasp_type, n: int, rng: np.random.Generator, *,
-                  part: str | None = None, contacts: dict | None = None, initial: dict | None = None
-                  ) -> tuple[GraspConfiguration, PrimaryContacts, InitialPoses]:
+                  part: str | None = None, prefer: str | None = None, contacts: dict | None = None,
+                  initial: dict | None = None) -> tuple[GraspConfiguration, PrimaryContacts, InitialPoses]:
     """f_config -> AC-Sampler -> Tax-DFCSampler for one work unit, with a part fallback.
 
     When the drawn part yields no admissible contact pair or no collision-free initial pose (e.g. a palm wrap on
     a kettle's lid, which sits on the body), the other feasible parts are tried in a random order (deterministic
-    given ``rng``); an explicit ``part`` is never replaced. ``contacts`` / ``initial``: keyword arguments of
+    given ``rng``); an explicit ``part`` is never replaced; a ``prefer``-red part (the job's plan) is tried first
+    instead of a drawn one, with the same fallback. ``contacts`` / ``initial``: keyword arguments of
     :func:`~omnidex_core.datagen.contacts.sample_primary_contacts` / :func:`sample_initial_poses`. Raises the
     last ``DataGenError`` when every feasible part fails (``NoSuitablePartError`` when none is feasible)."""
     from .configuration import f_config, feasible_parts
@@ -391,7 +392,7 @@ def sample_starts(hand: "HandModel", asset: "ObjectAsset", grasp_type, n: int, r
 
     contacts, initial = dict(contacts or {}), dict(initial or {})
     initial.setdefault("batch", n)
-    cfg = f_config(grasp_type, hand, asset, rng, part=part)
+    cfg = f_config(grasp_type, hand, asset, rng, part=part or prefer)
     order = [cfg.part]
     if part is None:
         rest = [p for p in feasible_parts(grasp_type, asset, hand) if p != cfg.part]

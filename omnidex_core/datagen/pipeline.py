@@ -9,16 +9,17 @@ validation is missing (a crash in between) is validated on the next run.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validation_table
 from ..dataset.store import DatasetStore
@@ -49,6 +50,17 @@ class GenerateConfig(BaseModel):
     sim: str | None = Field("mujoco", description="validate every grasp in this simulator (None = do not)")
     protocol: str = "fc"
     sampler: dict[str, Any] = Field(default_factory=dict, description="Tax-DFCSampler / AC-Sampler settings")
+    settle: bool = Field(False, description="run each grasp's closing once in the validation simulator and store "
+                         "it relative to where the object came to rest (datagen.settle; needs sim)")
+    balance_parts: bool = Field(True, description="omnidex: plan each unit's target part so that every object's "
+                                "feasible parts get grasps as evenly as its types allow (the affordance KL); "
+                                "False: each unit draws its part at random (f_config)")
+
+    @model_validator(mode="after")
+    def _settle_needs_a_simulator(self) -> "GenerateConfig":
+        if self.settle and not self.sim:
+            raise ValueError("settle=True needs a simulator (sim) to settle the grasps in")
+        return self
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
 
 
@@ -59,6 +71,7 @@ class WorkUnit:
     feix_id: int
     index: int  # batch index within (object, type)
     size: int  # grasps in this unit
+    part: str | None = None  # planned target part (tried first; None = drawn by f_config)
 
 
 def unit_key(obj: str, feix_id: int, index: int) -> str:
@@ -71,9 +84,13 @@ def unit_seed(job_seed: int, key: str) -> int:
     return int.from_bytes(digest[:8], "little") & 0x7FFF_FFFF_FFFF_FFFF
 
 
-def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], bool] | None = None
+def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], str] | None = None,
+               parts: Callable[[str, int], Sequence[str]] | None = None
                ) -> tuple[list[WorkUnit], list[tuple[str, int, str]]]:
-    """All work units of a job, and the (object, type, reason) pairs skipped as infeasible."""
+    """All work units of a job, and the (object, type, reason) pairs skipped as infeasible.
+
+    ``parts(object, type)``: the parts that type may target on that object; given (and ``cfg.balance_parts``),
+    each unit is planned a part by :func:`balance_parts`."""
     units, skipped = [], []
     n_batches = math.ceil(cfg.per_type / cfg.batch)
     for obj in cfg.objects:
@@ -86,7 +103,33 @@ def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], bool] | None 
             for b in range(n_batches):
                 size = min(cfg.batch, cfg.per_type - b * cfg.batch)
                 units.append(WorkUnit(unit_key(obj, t, b), obj, t, b, size))
+    if parts is not None and cfg.balance_parts and cfg.method == "omnidex":
+        units = balance_parts(units, parts, cfg.seed)
     return units, skipped
+
+
+def balance_parts(units: Sequence[WorkUnit], parts: Callable[[str, int], Sequence[str]], seed: int = 0
+                  ) -> list[WorkUnit]:
+    """Plan a target part per unit so that each object's parts get grasps as evenly as possible.
+
+    Greedy, most constrained first: per object, the units whose type can target the fewest parts choose first, each
+    the feasible part with the fewest grasps planned so far (ties broken by a hash of the job seed, unit and part,
+    so the plan is the same on every run and resume). Units keep their order; a unit with no feasible part keeps
+    ``part=None``."""
+    planned: dict[str, str] = {}
+    by_obj: dict[str, list[WorkUnit]] = {}
+    for u in units:
+        by_obj.setdefault(u.object, []).append(u)
+    for obj, group in by_obj.items():
+        options = {u.key: list(parts(obj, u.feix_id)) for u in group}
+        counts: dict[str, int] = {}
+        for u in sorted(group, key=lambda u: (len(options[u.key]), u.feix_id, u.index)):
+            if not options[u.key]:
+                continue
+            best = min(options[u.key], key=lambda p: (counts.get(p, 0), unit_seed(seed, f"{u.key}|{p}")))
+            counts[best] = counts.get(best, 0) + u.size
+            planned[u.key] = best
+    return [dataclasses.replace(u, part=planned.get(u.key)) for u in units]
 
 
 class UnitResult(BaseModel):
@@ -120,8 +163,8 @@ def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np
         from .optimize import OptimConfig, optimise
 
         # f_config + AC-Sampler + Tax-DFCSampler, falling back to the object's other feasible parts
-        config, _, init = sample_starts(hand, asset, gtype, unit.size, rng, contacts=cfg.sampler.get("contacts"),
-                                        initial=cfg.sampler.get("initial"))
+        config, _, init = sample_starts(hand, asset, gtype, unit.size, rng, prefer=unit.part,
+                                        contacts=cfg.sampler.get("contacts"), initial=cfg.sampler.get("initial"))
         timings["sample"] = time.perf_counter() - t
         t = time.perf_counter()
         res = optimise(hand, asset, init, OptimConfig(**cfg.optim))
@@ -161,6 +204,17 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
                           error=f"{type(exc).__name__}: {exc}")
     t = time.perf_counter()
     batch = derive_states(hand, asset, res)
+    if cfg.settle and cfg.sim:
+        from ..sim import FCProtocol, SimScene
+        from .settle import settle_batch
+
+        t_settle = time.perf_counter()
+        closing = FCProtocol()
+        with registry().create("sims", cfg.sim) as backend:
+            backend.load(SimScene(hand, unit.object, asset.convex_pieces(), closing.physics))
+            batch, _ = settle_batch(batch, backend, closing)
+        timings["settle"] = time.perf_counter() - t_settle
+        t += timings["settle"]
     sem = realised_semantics(hand, asset, batch)
     timings["semantics"] = time.perf_counter() - t
     energies = {k: v.detach().cpu().numpy() for k, v in res.energies.items()}
@@ -235,11 +289,13 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
             save_object(find_object(name), folder)
         assets[name] = load_object(folder)
 
-    def feasible(obj: str, t: int) -> str:
-        parts = feasible_parts(get_grasp_type(t), assets[obj], hand)
-        return "" if parts else f"no part of {obj} suits grasp type {t}"
+    def parts(obj: str, t: int) -> list[str]:
+        return feasible_parts(get_grasp_type(t), assets[obj], hand)
 
-    units, skipped = plan_units(cfg, feasible)
+    def feasible(obj: str, t: int) -> str:
+        return "" if parts(obj, t) else f"no part of {obj} suits grasp type {t}"
+
+    units, skipped = plan_units(cfg, feasible, parts)
     if not units:
         raise OmniDexError("nothing to generate: every (object, grasp type) pair is infeasible")
     keys = [u.key for u in units]

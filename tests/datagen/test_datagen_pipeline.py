@@ -38,6 +38,21 @@ def test_units_cover_the_job_once_and_seeds_are_stable():
     assert unit_seed(3, units[0].key) == unit_seed(3, units[0].key) != unit_seed(4, units[0].key)
 
 
+def test_planned_parts_spread_each_objects_grasps_evenly_and_deterministically():
+    options = {1: ["handle"], 2: ["handle", "body"], 3: ["handle", "body"], 4: ["body", "rim"], 5: ["rim"]}
+    cfg = _cfg(objects=["mug", "cup"], types=list(options), per_type=2, batch=2)
+    units, _ = plan_units(cfg, lambda o, t: "", lambda o, t: options[t])
+    for obj in ("mug", "cup"):
+        planned = {u.feix_id: u.part for u in units if u.object == obj}
+        assert all(planned[t] in options[t] for t in options)
+        counts = {p: list(planned.values()).count(p) for p in ("handle", "body", "rim")}
+        assert max(counts.values()) - min(counts.values()) <= 1, counts  # 5 units over 3 parts: 2/2/1
+    assert plan_units(cfg, lambda o, t: "", lambda o, t: options[t])[0] == units  # same plan on a resume
+    random_parts, _ = plan_units(_cfg(objects=["mug"], types=list(options), balance_parts=False),
+                                 lambda o, t: "", lambda o, t: options[t])
+    assert all(u.part is None for u in random_parts)
+
+
 @pytest.fixture(scope="module")
 def generated(tmp_path_factory):
     out = tmp_path_factory.mktemp("gen") / "ds"
