@@ -69,9 +69,11 @@ class EnergyWeights(BaseModel):
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
     joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
-    off_part: float = Field(0.0, ge=0, description="sum over object samples NOT on the target part of "
-                            "relu(off_part_delta - hand distance) (m): keeps the hand's contacts on the intended "
-                            "part so the realised affordance vote matches it")
+    off_part: float = Field(100.0, ge=0, description="sum over object samples NOT on the target part of "
+                            "relu(off_part_delta - distance to the hand's undesignated links) (m): keeps the "
+                            "links without a target off the other parts, so the realised affordance vote "
+                            "matches the intended part (with resist 30, 200 grasps: weight 0 / 100 / 300 -> "
+                            "affordance match 69.5 / 71.5 / 73.5 %, fc 66 / 66.5 / 59.5 %)")
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
@@ -282,10 +284,11 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
 
 
 def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tensor, off_mask: Tensor,
-                     delta: float, k: int | None = None) -> Tensor:
+                     delta: float, k: int | None = None, exclude_links: Tensor | None = None) -> Tensor:
     """Object samples of other parts near or inside the hand: sum of relu(delta - hand.signed_distance) over the
     points with ``off_mask`` -> (B,) metres. object_points (B, N, 3), off_mask (B, N) bool; ``k``: only the k
-    off-part points closest to the hand's self-collision spheres are measured."""
+    off-part points closest to the hand's self-collision spheres are measured; ``exclude_links`` (L,) bool: links
+    whose distance does not count (the designated ones, which go where their targets are)."""
     pts, msk = object_points, off_mask
     if k is not None and k < pts.shape[1]:
         with torch.no_grad():
@@ -293,7 +296,12 @@ def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tenso
             proxy = torch.where(msk, proxy, torch.full_like(proxy, float("inf")))
             idx = proxy.topk(k, dim=-1, largest=False).indices
         pts, msk = pts.gather(1, idx[..., None].expand(-1, -1, 3)), msk.gather(1, idx)
-    return (torch.relu(delta - hand.signed_distance(state, pts)) * msk.to(pts.dtype)).sum(-1)
+    if exclude_links is None or not bool(exclude_links.any()):
+        dist = hand.signed_distance(state, pts)
+    else:
+        per_link = hand.link_signed_distance(state, pts)
+        dist = per_link.masked_fill(exclude_links, float("inf")).amin(-1)
+    return (torch.relu(delta - dist) * msk.to(pts.dtype)).sum(-1)
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:

@@ -139,11 +139,16 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         off = local_off
         pts = local_points
         if off is None:
-            off = _off_mask(geom, init)
+            off = _off_mask(geom, init)  # None: no target part (or no part labels)
             pts = geom.points[None].expand(q.shape[0], -1, -1)
-            off = off[None].expand(q.shape[0], -1)
+            off = None if off is None else off[None].expand(q.shape[0], -1)
         if off is not None and bool(off.any()):
-            terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k)
+            names = hand.meta.link_names
+            designated = torch.zeros(len(names), dtype=torch.bool, device=q.device)
+            for r in init.target_regions:
+                designated[names.index(hand.meta.regions[r].link)] = True
+            terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k,
+                                                 exclude_links=designated)
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:

@@ -62,7 +62,7 @@ def test_energies_and_gradients_are_finite(leap, box, geom):
     pos = init.wrist_pos.clone().requires_grad_(True)
     q = init.q.clone().requires_grad_(True)
     terms = grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights(), pen_k=128, pen_obj_k=32)
-    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "pen", "pen_obj", "spen", "joints"}
+    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "pen", "pen_obj", "spen", "joints"}
     total = weighted_sum(terms, EnergyWeights())
     assert total.shape == (4,) and torch.isfinite(total).all()
     total.sum().backward()

@@ -4,6 +4,7 @@ region per hand link, the off-part contact energy and masked squeeze forces."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from omnidex_core.datagen.configuration import f_config
@@ -53,6 +54,15 @@ def test_off_part_contact_counts_only_other_parts_near_the_hand():
     on_hand_other_part = off_part_contact(st, leap, pts, torch.tensor([[True, True]]), 0.004)
     on_hand_target_part = off_part_contact(st, leap, pts, torch.tensor([[False, True]]), 0.004)
     assert float(on_hand_other_part) > 0 and float(on_hand_target_part) == 0
+    # the link the point sits on is a designated one: it is meant to touch, so the point no longer counts
+    sd = leap.link_signed_distance(st, tip[:, None])[0, 0]
+    touching = sd <= 0.004
+    assert bool(touching.any())
+    assert float(off_part_contact(st, leap, pts, torch.tensor([[True, True]]), 0.004, exclude_links=touching)) == 0
+    others = torch.zeros_like(touching)
+    others[int((~touching).nonzero()[0])] = True  # excluding an unrelated link changes nothing
+    assert float(off_part_contact(st, leap, pts, torch.tensor([[True, True]]), 0.004, exclude_links=others)) == \
+        pytest.approx(float(on_hand_other_part))
 
 
 def test_masked_squeeze_forces_leave_far_contacts_out():
