@@ -90,6 +90,8 @@ def attach(app: typer.Typer) -> None:
                                             "method's: 300 ours, 6000 DexGraspNet)."),
         settle: bool = typer.Option(False, "--settle", help="Store each grasp relative to where the object rests "
                                     "after one closing in the validation simulator (sim-in-the-loop refinement)."),
+        balance_parts: bool = typer.Option(False, "--balance-parts", help="Plan target parts so each object's "
+                                           "feasible parts get grasps evenly (else drawn per unit)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -108,7 +110,7 @@ def attach(app: typer.Typer) -> None:
             st.registry.get("sims", sim)
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
-                             method=method, sim=sim, protocol=protocol, settle=settle,
+                             method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
                              optim={} if steps is None else {"steps": steps})
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,

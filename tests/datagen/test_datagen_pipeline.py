@@ -40,7 +40,7 @@ def test_units_cover_the_job_once_and_seeds_are_stable():
 
 def test_planned_parts_spread_each_objects_grasps_evenly_and_deterministically():
     options = {1: ["handle"], 2: ["handle", "body"], 3: ["handle", "body"], 4: ["body", "rim"], 5: ["rim"]}
-    cfg = _cfg(objects=["mug", "cup"], types=list(options), per_type=2, batch=2)
+    cfg = _cfg(objects=["mug", "cup"], types=list(options), per_type=2, batch=2, balance_parts=True)
     units, _ = plan_units(cfg, lambda o, t: "", lambda o, t: options[t])
     for obj in ("mug", "cup"):
         planned = {u.feix_id: u.part for u in units if u.object == obj}
