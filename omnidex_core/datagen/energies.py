@@ -212,7 +212,7 @@ def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm
 
 
 def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, mu: float = 0.5,
-                           warm: dict | None = None, warm_iters: int = 5) -> Tensor:
+                           warm: dict | None = None, warm_iters: int = 5, length: float = 0.05) -> Tensor:
     """Mean (B,) over the six fc disturbances of the residual of :func:`wrench.disturbance_forces`: 0 when the
     contacts can cancel a 1 N push at the centre of mass in every direction. As in :func:`wrench_balance`, the
     forces are solved without gradient and held in each contact's frame; the gradient moves the contacts."""
@@ -220,7 +220,7 @@ def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, 
     if prev is not None and prev.shape[-2:] != points.shape[-2:]:
         prev = None
     f, _ = disturbance_forces(points.detach(), object_normals.detach(), com, mu,
-                              iters=200 if prev is None else warm_iters, init=prev)
+                              iters=200 if prev is None else warm_iters, length=length, init=prev)
     if warm is not None:
         warm["fd"] = f
     n0 = -object_normals.detach()[:, None]
@@ -230,9 +230,9 @@ def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, 
     force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)  # (B, 6, K, 3)
     dirs = torch.tensor(DISTURBANCES, dtype=points.dtype, device=points.device)
     o = points.mean(1, keepdim=True)
-    rel = (points - o) / 0.05
-    tc = torch.linalg.cross(((com.to(points) - o[:, 0]) / 0.05)[:, None].expand(-1, 6, 3),
-                            dirs[None].expand(points.shape[0], 6, 3), dim=-1)
+    rel = (points - o) / length
+    tc = torch.linalg.cross(((com.to(points) - o[:, 0]) / length)[:, None].expand(-1, len(DISTURBANCES), 3),
+                            dirs[None].expand(points.shape[0], len(DISTURBANCES), 3), dim=-1)
     Fn = force.sum(2) + dirs[None]
     Tn = torch.linalg.cross(rel[:, None].expand_as(force), force, dim=-1).sum(2) + tc
     return (Fn.square().sum(-1) + Tn.square().sum(-1)).mean(-1)

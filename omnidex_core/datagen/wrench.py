@@ -14,6 +14,9 @@ pushing it anywhere, ~1 when every contact pushes the same way. Unlike the frict
 it lets tangential friction balance contacts whose normals do not oppose exactly (a tripod on a cone, a wrap
 with the palm), and it is scale free in the number of contacts.
 
+:func:`disturbance_forces` solves the same kind of problem for the fc test's six 1 N pushes at the centre of mass
+(forces in the cones, normal part in [0, a_max], cancelling each push); its residual is the ``resist`` energy term.
+
 The squeeze state (``states.py``) presses with these forces, so the PD targets push the object into equilibrium;
 the optimiser's ``wrench`` term is the residual at the optimal forces (envelope theorem: forces held fixed, the
 gradient moves the contact points).
