@@ -61,16 +61,18 @@ class EnergyWeights(BaseModel):
     wrench: float = Field(30.0, ge=0, description="relative net wrench of the region contacts' best equilibrium "
                           "forces inside friction cones (wrench.py), in [0, 1]")
     wrench_mu: float = Field(0.5, ge=0, description="friction coefficient of the wrench term's cones")
-    resist: float = Field(10.0, ge=0, description="mean over the fc protocol's six 1 N pushes at the centre of "
+    resist: float = Field(0.0, ge=0, description="mean over the fc protocol's six 1 N pushes at the centre of "
                           "mass of how much of each the region contacts cannot cancel inside their friction "
                           "cones (wrench.disturbance_forces), in [0, 1] (0 / 10 / 30 / 100: fc success 58.5 / "
                           "62 / 66 / 57.5 %, affordance match 75 / 72.5 / 69.5 / 63.5 %, fingers match 90 / "
-                          "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; docs/datagen.md)")
+                          "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the README's "
+                          "15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of affordance match "
+                          "and 24 % less throughput; docs/datagen.md)")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
     joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
-    off_part: float = Field(100.0, ge=0, description="sum over object samples NOT on the target part of "
+    off_part: float = Field(0.0, ge=0, description="sum over object samples NOT on the target part of "
                             "relu(off_part_delta - distance to the hand's undesignated links) (m): keeps the "
                             "links without a target off the other parts, so the realised affordance vote "
                             "matches the intended part (with resist 30, 200 grasps: weight 0 / 100 / 300 -> "
