@@ -76,7 +76,8 @@ def main() -> None:
         backend.close()
         rows.append((sim, load_s, figures))
 
-    print(f"\nprotocol {args.protocol}{' (steady stop)' if args.steady_stop else ''}, LEAP power grasp on a cylinder, 1 thread "
+    mode = " (steady stop)" if args.steady_stop else ""
+    print(f"\nprotocol {args.protocol}{mode}, LEAP power grasp on a cylinder, 1 thread "
           f"({os.cpu_count()} CPUs on this machine, shared)")
     print(f"{'sim':10s} {'load s':>7s} | {'good /s':>8s} {'ok':>5s} {'s each':>7s} | "
           f"{'failing /s':>10s} {'ok':>5s} {'s each':>7s}")

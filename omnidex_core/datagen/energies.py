@@ -65,9 +65,9 @@ class EnergyWeights(BaseModel):
                           "mass of how much of each the region contacts cannot cancel inside their friction "
                           "cones (wrench.disturbance_forces), in [0, 1] (0 / 10 / 30 / 100: fc success 58.5 / "
                           "62 / 66 / 57.5 %, affordance match 75 / 72.5 / 69.5 / 63.5 %, fingers match 90 / "
-                          "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the README's "
-                          "15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of affordance match "
-                          "and 24 % less throughput; docs/datagen.md)")
+                          "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the "
+                          "README's 15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of "
+                          "affordance match and 24 % less throughput; docs/datagen.md)")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
