@@ -37,7 +37,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from torch import Tensor
 
 from .dfc import dfc_energy
-from .wrench import DISTURBANCES, cone_balanced_forces, disturbance_forces, wrench_residual
+from .wrench import DISTURBANCES, cone_balanced_forces, disturbance_forces, push_residual, wrench_residual
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel, HandState
@@ -46,7 +46,8 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTerms", "region_point_index",
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
-           "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance"]
+           "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
+           "disturbance_resistance", "designated_links"]
 
 
 class EnergyWeights(BaseModel):
@@ -188,6 +189,17 @@ def dfc(points: Tensor, object_normals: Tensor, center: Tensor | None = None) ->
     return dfc_energy(points, object_normals, center)
 
 
+def _held_in_contact_frame(f: Tensor, object_normals: Tensor) -> Tensor:
+    """Forces ``f`` (..., K, 3) solved without gradient, re-expressed through (possibly differentiable) outward
+    ``object_normals`` (broadcastable) with their normal and tangential components held fixed: the gradient of
+    a residual of them moves the contacts and turns their normals, not the forces."""
+    n0 = -object_normals.detach()
+    a = (f * n0).sum(-1, keepdim=True)
+    t = f - a * n0
+    axis = -object_normals
+    return a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)
+
+
 def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm: dict | None = None,
                    warm_iters: int = 5) -> Tensor:
     """Relative net wrench (B,) in [0, 1] of the contacts' best equilibrium forces inside friction cones
@@ -204,13 +216,9 @@ def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm
                                 iters=100 if prev is None else warm_iters, init=prev)
     if warm is not None:
         warm["f"] = f
-    n0 = -object_normals.detach()
-    a = (f * n0).sum(-1, keepdim=True)
-    t = f - a * n0
-    axis = -object_normals
-    force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)
+    force = _held_in_contact_frame(f, object_normals)
     w = wrench_residual(points, force)
-    return w.square().sum(-1) / a.sum((-1, -2)).square().clamp_min(1e-9)
+    return w.square().sum(-1) / (f * -object_normals.detach()).sum((-1, -2)).square().clamp_min(1e-9)
 
 
 def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, mu: float = 0.5,
@@ -219,25 +227,13 @@ def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, 
     contacts can cancel a 1 N push at the centre of mass in every direction. As in :func:`wrench_balance`, the
     forces are solved without gradient and held in each contact's frame; the gradient moves the contacts."""
     prev = warm.get("fd") if warm is not None else None
-    if prev is not None and prev.shape[-2:] != points.shape[-2:]:
+    if prev is not None and prev.shape != (points.shape[0], len(DISTURBANCES), *points.shape[1:]):
         prev = None
     f, _ = disturbance_forces(points.detach(), object_normals.detach(), com, mu,
                               iters=200 if prev is None else warm_iters, length=length, init=prev)
     if warm is not None:
         warm["fd"] = f
-    n0 = -object_normals.detach()[:, None]
-    a = (f * n0).sum(-1, keepdim=True)
-    t = f - a * n0
-    axis = -object_normals[:, None]
-    force = a * axis + (t - (t * axis).sum(-1, keepdim=True) * axis)  # (B, 6, K, 3)
-    dirs = torch.tensor(DISTURBANCES, dtype=points.dtype, device=points.device)
-    o = points.mean(1, keepdim=True)
-    rel = (points - o) / length
-    tc = torch.linalg.cross(((com.to(points) - o[:, 0]) / length)[:, None].expand(-1, len(DISTURBANCES), 3),
-                            dirs[None].expand(points.shape[0], len(DISTURBANCES), 3), dim=-1)
-    Fn = force.sum(2) + dirs[None]
-    Tn = torch.linalg.cross(rel[:, None].expand_as(force), force, dim=-1).sum(2) + tc
-    return (Fn.square().sum(-1) + Tn.square().sum(-1)).mean(-1)
+    return push_residual(points, _held_in_contact_frame(f, object_normals[:, None]), com, length=length).mean(-1)
 
 
 # -- penetration, limits ---------------------------------------------------------------------------------------
@@ -284,6 +280,15 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(margin - hand.signed_distance(state, pts))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
+
+
+def designated_links(hand: "HandModel", regions: Sequence[int]) -> Tensor:
+    """(L,) bool: the hand links that carry one of the designated contact ``regions``."""
+    names = hand.meta.link_names
+    out = torch.zeros(len(names), dtype=torch.bool, device=hand.device)
+    for r in regions:
+        out[names.index(hand.meta.regions[r].link)] = True
+    return out
 
 
 def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tensor, off_mask: Tensor,

@@ -26,10 +26,9 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
-from .energies import (EnergyWeights, contact_alignment, dfc, disturbance_resistance, joint_limits, off_part_contact,
-                       wrench_balance,
-                       penetration_hand_into_object,
-                       penetration_object_into_hand, region_point_index, self_penetration)
+from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
+                       joint_limits, off_part_contact, penetration_hand_into_object, penetration_object_into_hand,
+                       region_point_index, self_penetration, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -105,14 +104,15 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                    region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
                    pen_obj_k: int | None = None, object_points: torch.Tensor | None = None,
                    local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None,
-                   warm: dict | None = None) -> dict[str, torch.Tensor]:
+                   warm: dict | None = None, designated: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
     wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
     to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``); ``local_points``
     (B, m, 3): per-grasp candidates ranked by ``pen_obj_k`` instead of all of ``geom.points``; ``local_off``
     (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``);
-    ``warm``: a dict the optimiser keeps across steps (warm start of the wrench term's force solve)."""
+    ``warm``: a dict the optimiser keeps across steps (warm start of the wrench terms' force solves);
+    ``designated``: :func:`energies.designated_links` of ``init.target_regions`` (computed here if None)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
@@ -143,10 +143,8 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
             pts = geom.points[None].expand(q.shape[0], -1, -1)
             off = None if off is None else off[None].expand(q.shape[0], -1)
         if off is not None and bool(off.any()):
-            names = hand.meta.link_names
-            designated = torch.zeros(len(names), dtype=torch.bool, device=q.device)
-            for r in init.target_regions:
-                designated[names.index(hand.meta.regions[r].link)] = True
+            if designated is None:
+                designated = designated_links(hand, init.target_regions)
             terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k,
                                                  exclude_links=designated)
     if w.spen:
@@ -226,6 +224,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     near = local = local_off = None
     warm: dict = {}
     off_all = _off_mask(geom, init)
+    designated = designated_links(hand, init.target_regions)
 
     def local_subset() -> tuple[torch.Tensor, torch.Tensor | None]:
         with torch.no_grad():
@@ -246,7 +245,8 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
-                               object_points=near, local_points=local, local_off=local_off, warm=warm)
+                               object_points=near, local_points=local, local_off=local_off, warm=warm,
+                               designated=designated)
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()

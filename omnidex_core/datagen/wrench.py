@@ -27,7 +27,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-__all__ = ["cone_balanced_forces", "wrench_residual", "project_cone", "disturbance_forces", "DISTURBANCES"]
+__all__ = ["cone_balanced_forces", "wrench_residual", "project_cone", "disturbance_forces", "push_residual",
+           "DISTURBANCES"]
 
 #: The six unit disturbance forces of the fc protocol (+x, -x, +y, -y, +z, -z), applied at the centre of mass.
 DISTURBANCES = ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0),
@@ -132,7 +133,20 @@ def disturbance_forces(points: Tensor, normals: Tensor, com: Tensor, mu: float =
         f_new = _project_bounded(y - grad / lip, axis, mu, a_max)
         y = f_new + (it / (it + 3)) * (f_new - f_prev)
         f_prev = f_new
-    f = f_prev
-    Fn = f.sum(2) + F
-    Tn = torch.linalg.cross(rel, f, dim=-1).sum(2) + T
-    return f, (Fn.square().sum(-1) + Tn.square().sum(-1)) / (force * force)
+    return f_prev, push_residual(points, f_prev, com, force, length)
+
+
+def push_residual(points: Tensor, forces: Tensor, com: Tensor, force: float = 1.0, length: float = 0.05) -> Tensor:
+    """What the contact forces (B, 6, K, 3) at points (B, K, 3) leave uncancelled of each of the six pushes of
+    ``force`` N at ``com`` ((3,) or (B, 3)): |net force|^2 + |net torque / L|^2 per direction (B, 6), / force^2
+    (torques about the contacts' mean, as in :func:`disturbance_forces`)."""
+    dirs = force * torch.tensor(DISTURBANCES, dtype=points.dtype, device=points.device)
+    o = points.mean(1, keepdim=True)
+    com = com.to(points)
+    com = com.expand(points.shape[0], 3) if com.dim() == 1 else com
+    rel = ((points - o) / length)[:, None].expand_as(forces)
+    push_torque = torch.linalg.cross(((com - o[:, 0]) / length)[:, None].expand(-1, len(DISTURBANCES), 3),
+                                     dirs[None].expand(points.shape[0], -1, -1), dim=-1)
+    Fn = forces.sum(2) + dirs[None]
+    Tn = torch.linalg.cross(rel, forces, dim=-1).sum(2) + push_torque
+    return (Fn.square().sum(-1) + Tn.square().sum(-1)) / (force * force)
