@@ -57,13 +57,13 @@ class GenerateConfig(BaseModel):
                                 "from uniform 0.138 -> 0.040 on the README's 15-object run, but the realised "
                                 "fingers match less often on the small parts it adds; docs/datagen.md); False: "
                                 "each unit draws its part at random (f_config)")
+    optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
 
     @model_validator(mode="after")
     def _settle_needs_a_simulator(self) -> "GenerateConfig":
         if self.settle and not self.sim:
             raise ValueError("settle=True needs a simulator (sim) to settle the grasps in")
         return self
-    optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
 
 
 @dataclass(frozen=True)
