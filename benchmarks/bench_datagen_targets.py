@@ -30,7 +30,7 @@ def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import resolve_objects, resolve_types
+    from omnidex_core.cli.datagen_cmd import parse_weights, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
 
@@ -44,10 +44,16 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1,resist=10' "
+                    "(EnergyWeights fields)")
+    ap.add_argument("--balance-parts", action="store_true", help="plan each unit's target part (GenerateConfig)")
     args = ap.parse_args()
     out = args.out or f"runs/targets-{args.hand}"
+    weights = parse_weights([kv for kv in args.weights.split(",") if kv.strip()])
+    optim = {"weights": weights} if weights else {}
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
-                         args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed)
+                         args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
+                         balance_parts=args.balance_parts)
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

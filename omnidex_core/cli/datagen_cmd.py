@@ -18,6 +18,14 @@ class GenerateError(OmniDexError):
     """Bad arguments to generate / ablate."""
 
 
+def _optim(steps: int | None, weights: dict[str, float]) -> dict:
+    """GenerateConfig.optim of the CLI options (empty = the optimiser's defaults)."""
+    out: dict = {} if steps is None else {"steps": steps}
+    if weights:
+        out["weights"] = weights
+    return out
+
+
 def resolve_objects(spec: str) -> list[str]:
     from ..plugins import registry
 
@@ -27,6 +35,30 @@ def resolve_objects(spec: str) -> list[str]:
     if not names:
         raise GenerateError("--objects needs a comma-separated list of object names, or 'all'")
     return names
+
+
+def parse_weights(items: list[str] | None) -> dict[str, float]:
+    """``["vote=1", "resist=10"]`` -> energy weights over the defaults, checked against ``EnergyWeights``."""
+    from ..datagen.energies import EnergyWeights
+
+    out: dict[str, float] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise GenerateError(f"--weight {item!r}: expected NAME=VALUE, e.g. --weight vote=1")
+        if name not in EnergyWeights.model_fields:
+            raise GenerateError(f"--weight {item!r}: unknown energy term {name!r}; known: "
+                                f"{', '.join(EnergyWeights.model_fields)}")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise GenerateError(f"--weight {item!r}: {value!r} is not a number") from None
+    try:
+        EnergyWeights(**out)
+    except ValueError as e:
+        raise GenerateError(f"--weight: {e}") from None
+    return out
 
 
 def resolve_types(spec: str, hand_name: str) -> list[int]:
@@ -92,6 +124,9 @@ def attach(app: typer.Typer) -> None:
                                     "after one closing in the validation simulator (sim-in-the-loop refinement)."),
         balance_parts: bool = typer.Option(False, "--balance-parts", help="Plan target parts so each object's "
                                            "feasible parts get grasps evenly (else drawn per unit)."),
+        weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
+                                                   "NAME=VALUE (repeatable), e.g. --weight vote=1 --weight resist=10 "
+                                                   "(fields of datagen.energies.EnergyWeights)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -111,7 +146,7 @@ def attach(app: typer.Typer) -> None:
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             optim={} if steps is None else {"steps": steps})
+                             optim=_optim(steps, parse_weights(weight)))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
@@ -151,6 +186,9 @@ def attach(app: typer.Typer) -> None:
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1),
         seed: Optional[int] = typer.Option(None, "--seed"),
         steps: int = typer.Option(300, "--steps", min=1, help="Optimisation steps, the same for every row."),
+        weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight of the omnidex row's "
+                                                   "optimiser, NAME=VALUE (repeatable; the DexGraspNet-style rows "
+                                                   "keep DexGraspNet's energy)."),
         json_: bool = typer.Option(False, "--json"),
     ):
         """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
@@ -163,10 +201,11 @@ def attach(app: typer.Typer) -> None:
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
-                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, optim={"steps": steps})
+                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim)
+        ours = _optim(steps, parse_weights(weight))
         rows = {}
         for method in METHODS:
-            cfg = GenerateConfig(method=method, **base)
+            cfg = GenerateConfig(method=method, optim=ours if method == "omnidex" else {"steps": steps}, **base)
             _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method)
             rows[method] = _metrics(out / method.replace("+", "_"))
         dumped = {k: v.model_dump(mode="json") for k, v in rows.items()}

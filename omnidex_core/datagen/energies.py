@@ -47,7 +47,7 @@ __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTe
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
-           "disturbance_resistance", "designated_links"]
+           "disturbance_resistance", "designated_links", "vote_margin"]
 
 
 class EnergyWeights(BaseModel):
@@ -79,6 +79,19 @@ class EnergyWeights(BaseModel):
                             "matches the intended part (with resist 30, 200 grasps: weight 0 / 100 / 300 -> "
                             "affordance match 69.5 / 71.5 / 73.5 %, fc 66 / 66.5 / 59.5 %)")
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
+    vote: float = Field(0.0, ge=0, description="hinge on the realised affordance vote: relu(soft count of "
+                        "in-contact object samples on the most-touched other part - soft count on the target "
+                        "part + vote_margin), counts in samples of the vote's density (2048 per object); "
+                        "energies.vote_margin. Off by default: at weight 1 the README's 15-object LEAP run "
+                        "matched the intended part for 85.5 % of kept grasps instead of 75.9 % (DLR-HIT II: "
+                        "93.3 % instead of 84.8 %), but the optimiser step costs ~50 % more (2.18 -> 1.67 "
+                        "validated grasps/s at 8 per unit) and fc success fell 49.5 -> 44.7 % on the 5-object "
+                        "run (39.1 -> 36.7 % on the 15-object run); docs/datagen.md")
+    vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
+    vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
+    vote_margin: float = Field(4.0, ge=0, description="samples the target part must lead by")
+    vote_hold_designated: bool = Field(True, description="the vote term does not push the designated links off "
+                                       "the other parts (energies.vote_margin)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
                           "touches without overlap and the squeeze closes the gap")
@@ -218,7 +231,10 @@ def wrench_balance(points: Tensor, object_normals: Tensor, mu: float = 0.5, warm
         warm["f"] = f
     force = _held_in_contact_frame(f, object_normals)
     w = wrench_residual(points, force)
-    return w.square().sum(-1) / (f * -object_normals.detach()).sum((-1, -2)).square().clamp_min(1e-9)
+    # total normal force: per-contact dot products, then their sum (this summation order is the one the README's
+    # figures were produced with; the optimiser's trajectory follows it to the last bit)
+    normal = (f * -object_normals.detach()).sum(-1, keepdim=True)
+    return w.square().sum(-1) / normal.sum((-1, -2)).square().clamp_min(1e-9)
 
 
 def disturbance_resistance(points: Tensor, object_normals: Tensor, com: Tensor, mu: float = 0.5,
@@ -310,6 +326,34 @@ def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tenso
         per_link = hand.link_signed_distance(state, pts)
         dist = per_link.masked_fill(exclude_links, float("inf")).amin(-1)
     return (torch.relu(delta - dist) * msk.to(pts.dtype)).sum(-1)
+
+
+def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: Tensor, part: int, n_parts: int,
+                delta: float = 0.003, tau: float = 0.001, margin: float = 4.0,
+                designated: Tensor | None = None) -> Tensor:
+    """Hinge on the realised affordance vote (``semantics.realised_semantics``: the part with the most object
+    samples within ``delta`` of the hand) -> (B,) in samples.
+
+    points (B, N, 3) object samples near the hand, labels (B, N) their part index (of ``n_parts``), ``part`` the
+    target part's index. Each sample counts sigmoid((delta - d) / tau) for its signed distance d to the hand
+    (soft version of the vote's indicator); the term is relu(max count over the other parts - count on the
+    target part + margin): 0 once the target part leads by ``margin`` samples, and while it does not, its gradient
+    moves the hand off the other parts and onto the target part. ``designated`` (L,) bool: links that the term
+    does not push off the other parts (their distance to those samples is held fixed, so the designated fingers
+    stay where their targets put them and the rest of the hand moves); they are still pulled onto the target
+    part."""
+    if designated is None or not bool(designated.any()):
+        d = hand.signed_distance(state, points)
+    else:
+        per_link = hand.link_signed_distance(state, points)
+        d_des = per_link.masked_fill(~designated, float("inf")).amin(-1)
+        d_und = per_link.masked_fill(designated, float("inf")).amin(-1)
+        d = torch.minimum(d_und, torch.where(labels == part, d_des, d_des.detach()))
+    w = torch.sigmoid((delta - d) / tau)
+    counts = w.new_zeros(w.shape[0], n_parts).scatter_add(1, labels, w)
+    on = counts[:, part]
+    off = counts.masked_fill(torch.arange(n_parts, device=w.device) == part, float("-inf")).amax(-1)
+    return torch.relu(off - on + margin)
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:

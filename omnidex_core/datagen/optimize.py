@@ -3,8 +3,9 @@
     res = optimise(hand, asset, init, OptimConfig())      # OptimResult: final poses + every energy term (B,)
 
 Energy (``energies.py``): semantic contact alignment of the designated regions (align + touch + normal), DFC of
-their contacts, hand-into-object and object-into-hand penetration, self-penetration and the joint-limit hinge,
-added with ``OptimConfig.weights``. Non-active joints stay at their initial values; active joints are clamped into
+their contacts, friction-cone wrench balance, the hinge on the realised affordance vote, hand-into-object and
+object-into-hand penetration, self-penetration and the joint-limit hinge (plus the optional ``resist`` and
+``off_part``), added with ``OptimConfig.weights``. Non-active joints stay at their initial values; active joints are clamped into
 the limits after every step (the hinge keeps the gradient honest between). The learning rates follow a cosine
 schedule from ``lr_*`` down to ``lr_* * lr_final``; the penetration weights ramp up from ``pen_ramp_start`` of
 their value to the full value over the first ``pen_ramp`` fraction of the steps (contacts first, then clean up).
@@ -14,7 +15,8 @@ Speed (the hot path is penetration): hand-into-object uses only the ``pen_k`` ha
 object samples nearest the hand's collision geometry, ranked exactly every ``pen_obj_rank_every`` steps among a
 per-grasp local subset (``pen_obj_local`` samples nearest the self-collision spheres, re-chosen every
 ``pen_obj_local_refresh`` steps). The spheres alone are no ranking: a large link (the palm box) is covered by large
-spheres, and the points nearest their surfaces are not the ones inside the box.
+spheres, and the points nearest their surfaces are not the ones inside the box. The vote term measures the
+``vote_local`` vote samples nearest the spheres, re-chosen with that subset.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
                        joint_limits, off_part_contact, penetration_hand_into_object, penetration_object_into_hand,
-                       region_point_index, self_penetration, wrench_balance)
+                       region_point_index, self_penetration, vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -69,6 +71,10 @@ class OptimConfig(BaseModel):
                                   "pen_obj_rank_every steps; None = all local samples")
     pen_obj_rank_every: int = Field(4, ge=1, description="steps between exact rankings of the local samples (the "
                                     "hand moves well under a millimetre per step)")
+    vote_points: int = Field(2048, ge=1, description="object samples of the vote term (the realised vote's "
+                             "density: semantics.realised_semantics uses 2048)")
+    vote_local: int = Field(256, ge=1, description="per grasp, the vote samples nearest the hand (re-chosen with "
+                            "the penetration subset) that the vote term measures every step")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
 
@@ -104,7 +110,8 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                    region_index: tuple[torch.Tensor, torch.Tensor] | None = None, pen_k: int | None = None,
                    pen_obj_k: int | None = None, object_points: torch.Tensor | None = None,
                    local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None,
-                   warm: dict | None = None, designated: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+                   warm: dict | None = None, designated: torch.Tensor | None = None,
+                   vote_points: tuple[torch.Tensor, torch.Tensor] | None = None) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
     wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
@@ -112,7 +119,9 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     (B, m, 3): per-grasp candidates ranked by ``pen_obj_k`` instead of all of ``geom.points``; ``local_off``
     (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``);
     ``warm``: a dict the optimiser keeps across steps (warm start of the wrench terms' force solves);
-    ``designated``: :func:`energies.designated_links` of ``init.target_regions`` (computed here if None)."""
+    ``designated``: :func:`energies.designated_links` of ``init.target_regions`` (computed here if None);
+    ``vote_points``: (points (B, m, 3), part labels (B, m)) the vote term measures (default: the first
+    ``OptimConfig.vote_points`` samples of ``geom``)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
     st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
@@ -147,11 +156,28 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                 designated = designated_links(hand, init.target_regions)
             terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k,
                                                  exclude_links=designated)
+    if w.vote and _vote_part(geom, init) is not None and len(geom.points):
+        if vote_points is None:
+            n = min(len(geom.points), OptimConfig.model_fields["vote_points"].default)
+            vote_points = (geom.points[None, :n].expand(q.shape[0], -1, -1),
+                           geom.labels[None, :n].expand(q.shape[0], -1))
+        if w.vote_hold_designated and designated is None:
+            designated = designated_links(hand, init.target_regions)
+        terms["vote"] = vote_margin(st, hand, vote_points[0], vote_points[1], _vote_part(geom, init),
+                                    len(geom.part_names), w.vote_delta, w.vote_tau, w.vote_margin,
+                                    designated if w.vote_hold_designated else None)
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:
         terms["joints"] = joint_limits(q, hand)
     return terms
+
+
+def _vote_part(geom: ObjectGeometry, init: InitialPoses) -> int | None:
+    """Index of the configuration's target part among ``geom.part_names`` (None: no vote to keep)."""
+    if geom.labels is None or len(geom.part_names) < 2 or init.config.part not in geom.part_names:
+        return None
+    return geom.part_names.index(init.config.part)
 
 
 def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
@@ -225,6 +251,17 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     warm: dict = {}
     off_all = _off_mask(geom, init)
     designated = designated_links(hand, init.target_regions)
+    use_vote = bool(cfg.weights.vote) and _vote_part(geom, init) is not None and len(geom.points) > 0
+    vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
+    vote = None
+
+    def vote_subset() -> tuple[torch.Tensor, torch.Tensor]:
+        with torch.no_grad():
+            st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
+            pts = vote_all[0][None].expand(B, -1, -1)
+            proxy = (torch.cdist(pts, st.sphere_centers) - st.sphere_radii).amin(-1)
+            idx = proxy.topk(min(cfg.vote_local, pts.shape[1]), dim=-1, largest=False).indices
+            return vote_all[0][idx], vote_all[1][idx]
 
     def local_subset() -> tuple[torch.Tensor, torch.Tensor | None]:
         with torch.no_grad():
@@ -241,12 +278,14 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
         if use_local and step % cfg.pen_obj_local_refresh == 0:
             local, local_off = local_subset()
+        if use_vote and step % cfg.pen_obj_local_refresh == 0:
+            vote = vote_subset()
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm,
-                               designated=designated)
+                               designated=designated, vote_points=vote)
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -257,7 +296,9 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     with torch.no_grad():
         R = rot6d_to_matrix(rot)
         q = full_q(qa)
-        terms = grasp_energies(hand, geom, pos, R, q, init, cfg.weights, ridx)
+        final_vote = None if vote_all is None else (vote_all[0][None].expand(B, -1, -1),
+                                                     vote_all[1][None].expand(B, -1))
+        terms = grasp_energies(hand, geom, pos, R, q, init, cfg.weights, ridx, vote_points=final_vote)
         terms = {k: v.detach() for k, v in terms.items()}
         terms["total"] = _total(terms, cfg.weights)
         st = hand.forward(pos, R, q, with_surface=True)

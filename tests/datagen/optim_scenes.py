@@ -101,3 +101,12 @@ def palm_at(hand, offset):
     q = hand.pose("open")[None]
     palm = hand.palm_frame(hand.forward(None, None, q))[0]
     return hand.forward(-palm + torch.tensor([offset], dtype=palm.dtype), None, q)
+
+
+def capped_box_asset(split_z: float = 0.01, name="test_capped_box") -> ObjectAsset:
+    """A 4 x 5 x 6 cm box (finely triangulated) whose surface above ``split_z`` is the part "cap", the rest "body"."""
+    mesh = trimesh.creation.box(extents=(0.04, 0.05, 0.06)).subdivide_to_size(0.004)
+    labels = (np.asarray(mesh.triangles_center)[:, 2] > split_z).astype(np.int64)
+    return ObjectAsset(name=name, category="box", vertices=mesh.vertices, faces=mesh.faces, face_labels=labels,
+                       parts=(PartInfo(name="body", affordance="WrapGrasp"), PartInfo(name="cap", affordance="Twist")),
+                       mass=0.1, source="test")

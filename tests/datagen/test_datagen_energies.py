@@ -61,12 +61,12 @@ def test_energies_and_gradients_are_finite(leap, box, geom):
     init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=4, noise=0.01)
     pos = init.wrist_pos.clone().requires_grad_(True)
     q = init.q.clone().requires_grad_(True)
-    weights = EnergyWeights(resist=10.0, off_part=100.0)  # every term on, the optional ones included
+    weights = EnergyWeights(resist=10.0, off_part=100.0, vote=1.0)  # every term on, the optional ones included
     terms = grasp_energies(leap, geom, pos, init.wrist_rot, q, init, weights, pen_k=128, pen_obj_k=32)
-    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "pen", "pen_obj",
-                          "spen", "joints"}
+    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "pen",
+                          "pen_obj", "spen", "joints"}
     assert set(grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights())) == \
-        set(terms) - {"resist", "off_part"}  # off by default
+        set(terms) - {"resist", "off_part", "vote"}  # off by default
     total = weighted_sum(terms, weights)
     assert total.shape == (4,) and torch.isfinite(total).all()
     total.sum().backward()

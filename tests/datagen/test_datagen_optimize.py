@@ -4,15 +4,17 @@ MuJoCo under the fc protocol (one scene on a test box, one on a built-in object)
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import torch
 
-from optim_scenes import pinch_init
+from optim_scenes import capped_box_asset, pinch_init
 
-from omnidex_core.datagen.energies import (object_sdf, penetration_hand_into_object, region_contacts,
+from omnidex_core.datagen.energies import (EnergyWeights, object_sdf, penetration_hand_into_object, region_contacts,
                                            region_point_index)
 from omnidex_core.datagen.optimize import OptimConfig, grasp_energies, object_geometry, optimise
-from omnidex_core.datagen.semantics import state_from_qpos
+from omnidex_core.datagen.semantics import realised_semantics, state_from_qpos
 from omnidex_core.datagen.states import derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from omnidex_core.hands.rotation import rot6d_to_matrix
 from omnidex_core.plugins import registry
@@ -104,3 +106,22 @@ def test_optimised_grasp_on_builtin_screwdriver_holds_under_fc(leap):
     assert res.energies["pen_depth"].max().item() < 1e-3
     ok = _fc_successes(leap, asset, derive_states(leap, asset, res), asset.convex_pieces())
     assert sum(ok) >= 3, ok  # observed 4/4
+
+
+def test_vote_term_moves_a_pinch_across_a_part_boundary_onto_the_target_part(leap):
+    # a pinch centred 6 mm below the cap's boundary with its targets 4 mm above it: the pads straddle both parts
+    # and half the grasps vote "body"; the vote term moves them onto the cap and keeps both fingers in contact
+    asset = capped_box_asset(split_z=0.01)
+    init = pinch_init(leap, asset, [0, 0, 0.004], [-1, 0, 0], [0, 0, -1], batch=4, noise=0.003, seed=0)
+    tp = init.target_points.clone()
+    tp[..., 2] = 0.014
+    init = dataclasses.replace(init, target_points=tp, config=dataclasses.replace(init.config, part="cap"))
+    geom = object_geometry(asset)
+    votes, fingers = {}, {}
+    for w in (0.0, 1.0):
+        res = optimise(leap, asset, init, OptimConfig(steps=150, weights=EnergyWeights(vote=w)), geom)
+        sem = realised_semantics(leap, asset, derive_states(leap, asset, res))
+        votes[w], fingers[w] = sem.affordance_vote, sem.contact_fingers
+    assert "body" in votes[0.0]  # without the term the vote follows the pads' overlap
+    assert votes[1.0] == ["cap"] * 4
+    assert all({"thumb", "index"} <= set(f) for f in fingers[1.0])

@@ -160,3 +160,34 @@ def test_generate_cli_and_metrics(tmp_path, monkeypatch):
     bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "6", "--out",
                               str(tmp_path / "x")])
     assert bad.exit_code == 2 and "Prismatic 4 Finger" in bad.stderr and "not feasible" in bad.stderr
+
+
+def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_path, monkeypatch):
+    monkeypatch.delenv("OMNIDEX_CONFIG", raising=False)
+    out = tmp_path / "w"
+    res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
+                              "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
+                              "--weight", "vote=1", "--weight", "resist=2.5", "--json"])
+    assert res.exit_code == 0, res.output
+    params = DatasetStore.open(out).manifest.params
+    assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}}
+    for arg, words in (("votes=1", ["unknown energy term", "'votes'", "vote"]), ("vote", ["NAME=VALUE"]),
+                       ("vote=x", ["not a number"]), ("vote=-1", ["vote", "greater than or equal"])):
+        bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
+                                  str(tmp_path / "bad"), "--weight", arg])
+        assert bad.exit_code == 2, bad.output
+        assert all(w in bad.stderr for w in words), bad.stderr
+
+
+def test_ablate_cli_gives_energy_weights_to_the_omnidex_row_only(tmp_path, monkeypatch):
+    monkeypatch.delenv("OMNIDEX_CONFIG", raising=False)
+    out = tmp_path / "abl"
+    res = runner.invoke(app, ["ablate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
+                              "--batch", "1", "--steps", "3", "--workers", "1", "--weight", "vote=1", "--json"] +
+                        ["--out", str(out)])
+    assert res.exit_code == 0, res.output
+    rows = json.loads(res.stdout)["rows"]
+    assert set(rows) == {"dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex"}
+    assert DatasetStore.open(out / "omnidex").manifest.params["optim"] == {"steps": 3, "weights": {"vote": 1.0}}
+    for method in ("dexgraspnet", "dexgraspnet_tax_dfc", "dexgraspnet_ac"):
+        assert DatasetStore.open(out / method).manifest.params["optim"] == {"steps": 3}

@@ -9,7 +9,7 @@ import torch
 
 from omnidex_core.datagen.configuration import f_config
 from omnidex_core.datagen.contacts import _exposed, sample_primary_contacts
-from omnidex_core.datagen.energies import off_part_contact
+from omnidex_core.datagen.energies import off_part_contact, vote_margin
 from omnidex_core.datagen.states import balanced_forces
 
 from sampler_scenes import hand, obj
@@ -71,3 +71,28 @@ def test_masked_squeeze_forces_leave_far_contacts_out():
     F = balanced_forces(pts, nrm, 8.0, mask=torch.tensor([[True, True, False]]))
     assert float(F[0, 2]) == 0.0
     assert abs(float(F[0, 0] - F[0, 1])) < 1e-4 and float(F[0, 0]) > 1.0  # the two opposing contacts balance
+
+
+def test_vote_margin_is_zero_once_the_target_part_leads_and_pushes_only_the_free_links_off_other_parts():
+    leap = hand("leap")
+    pos = torch.zeros(1, 3, requires_grad=True)
+    st = leap.forward(pos, torch.eye(3)[None], leap.pose("open")[None], with_surface=False)
+    tips = st.fingertips.detach()[0]  # (F, 3): points on the hand, one per fingertip
+    pts = tips[None]
+    n = pts.shape[1]
+    # every fingertip touches part 1 (an "other" part) and nothing touches the target part 0
+    on_other = vote_margin(st, leap, pts, torch.ones(1, n, dtype=torch.long), part=0, n_parts=2, margin=2.0)
+    assert float(on_other.detach()) == pytest.approx(n + 2.0, abs=0.6)
+    on_target = vote_margin(st, leap, pts, torch.zeros(1, n, dtype=torch.long), part=0, n_parts=2, margin=2.0)
+    assert float(on_target) == 0.0  # the target part leads by more than the margin: no gradient, no pull
+    # the gradient moves the hand off the other part ...
+    on_other.sum().backward()
+    assert float(pos.grad.norm()) > 0
+    # ... but not through the designated links (every link here): they stay where their targets put them
+    pos2 = torch.zeros(1, 3, requires_grad=True)
+    st2 = leap.forward(pos2, torch.eye(3)[None], leap.pose("open")[None], with_surface=False)
+    held = vote_margin(st2, leap, pts, torch.ones(1, n, dtype=torch.long), part=0, n_parts=2, margin=2.0,
+                       designated=torch.ones(len(leap.link_names), dtype=torch.bool))
+    assert float(held.detach()) == pytest.approx(float(on_other.detach()))  # same value: the vote itself is unchanged
+    held.sum().backward()
+    assert pos2.grad is None or float(pos2.grad.norm()) == 0.0

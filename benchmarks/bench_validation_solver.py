@@ -1,0 +1,78 @@
+"""MuJoCo fc validation with the solver's settings changed: speed and verdicts against the protocol's settings.
+
+    python benchmarks/bench_validation_solver.py out/demo 30        # after `make demo`; first 30 grasps, one thread
+
+Each grasp is validated with the protocol's physics (reference/validation_protocols.md, section A; MuJoCo's
+Newton solver with its default iteration limits) and then with each variant below, on the same loaded model, so
+load on the machine affects all columns alike. Prints validations per second, the speed-up, the success rate
+and how many verdicts differ from the reference. Variants that change a constant of the protocol (noslip
+iterations) are listed for what they would buy, not used. Plain figures, no asserts.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+import warnings
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+#: model.opt attributes changed per variant (mjtSolver: 0 PGS, 1 CG, 2 Newton)
+VARIANTS: list[dict] = [
+    {"tolerance": 1e-6}, {"iterations": 20}, {"ls_tolerance": 0.1}, {"ls_iterations": 10},
+    {"solver": 1}, {"solver": 0}, {"noslip_iterations": 0},
+]
+
+
+def main() -> None:
+    import numpy as np
+    import torch
+
+    torch.set_num_threads(1)
+    from omnidex_core.dataset.records import GRASPS_TABLE, GraspRecord
+    from omnidex_core.dataset.store import DatasetStore
+    from omnidex_core.plugins import registry
+    from omnidex_core.sim import FCProtocol, SimScene
+    from omnidex_core.sim.validate import dataset_object
+
+    warnings.simplefilter("ignore")
+    path = sys.argv[1] if len(sys.argv) > 1 else "out/demo"
+    n = int(sys.argv[2]) if len(sys.argv) > 2 else 30
+    store = DatasetStore.open(path)
+    records = [GraspRecord.from_row(r) for r in store.read(GRASPS_TABLE).to_pylist()][:n]
+    proto = FCProtocol()
+    rows = [{}] + VARIANTS
+    seconds = np.zeros(len(rows))
+    verdicts: list[list[bool]] = [[] for _ in rows]
+    scenes: dict = {}
+    for rec in records:
+        key = (rec.hand, rec.object, rec.object_scale)
+        if key not in scenes:
+            asset = dataset_object(store, rec.object)
+            if rec.object_scale != 1.0:
+                asset = asset.scaled(rec.object_scale)
+            scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(), proto.physics)
+            backend = registry().create("sims", "mujoco")
+            backend.load(scene)
+            reference = {k: getattr(backend.model.opt, k) for v in VARIANTS for k in v}
+            scenes[key] = (backend, scene, reference)
+        backend, scene, reference = scenes[key]
+        for i, variant in enumerate(rows):
+            for k, v in {**reference, **variant}.items():
+                setattr(backend.model.opt, k, v)
+            t0 = time.perf_counter()
+            verdicts[i].append(proto.run(backend, scene, rec.states()).success)
+            seconds[i] += time.perf_counter() - t0
+        for k, v in reference.items():
+            setattr(backend.model.opt, k, v)
+    print(f"{len(records)} grasps of {path}, MuJoCo fc, one thread")
+    for i, variant in enumerate(rows):
+        differ = sum(a != b for a, b in zip(verdicts[0], verdicts[i]))
+        label = ", ".join(f"{k}={v}" for k, v in variant.items()) or "protocol settings"
+        print(f"{label:28s} {len(records) / seconds[i]:6.2f} validations/s  x{seconds[0] / seconds[i]:5.2f}  "
+              f"success {np.mean(verdicts[i]):.3f}  verdicts differing {differ}")
+
+
+if __name__ == "__main__":
+    main()
