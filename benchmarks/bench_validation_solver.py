@@ -32,9 +32,8 @@ def main() -> None:
     torch.set_num_threads(1)
     from omnidex_core.dataset.records import GRASPS_TABLE, GraspRecord
     from omnidex_core.dataset.store import DatasetStore
-    from omnidex_core.plugins import registry
-    from omnidex_core.sim import FCProtocol, SimScene
-    from omnidex_core.sim.validate import dataset_object
+    from omnidex_core.sim import FCProtocol
+    from omnidex_core.sim.validate import SceneCache, dataset_object
 
     warnings.simplefilter("ignore")
     path = sys.argv[1] if len(sys.argv) > 1 else "out/demo"
@@ -45,19 +44,10 @@ def main() -> None:
     rows = [{}] + VARIANTS
     seconds = np.zeros(len(rows))
     verdicts: list[list[bool]] = [[] for _ in rows]
-    scenes: dict = {}
+    scenes = SceneCache("mujoco", proto.physics, lambda name: dataset_object(store, name))
     for rec in records:
-        key = (rec.hand, rec.object, rec.object_scale)
-        if key not in scenes:
-            asset = dataset_object(store, rec.object)
-            if rec.object_scale != 1.0:
-                asset = asset.scaled(rec.object_scale)
-            scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(), proto.physics)
-            backend = registry().create("sims", "mujoco")
-            backend.load(scene)
-            reference = {k: getattr(backend.model.opt, k) for v in VARIANTS for k in v}
-            scenes[key] = (backend, scene, reference)
-        backend, scene, reference = scenes[key]
+        backend, scene = scenes.get(rec)
+        reference = {k: getattr(backend.model.opt, k) for v in VARIANTS for k in v}
         for i, variant in enumerate(rows):
             for k, v in {**reference, **variant}.items():
                 setattr(backend.model.opt, k, v)

@@ -23,9 +23,8 @@ def main() -> None:
     torch.set_num_threads(1)
     from omnidex_core.dataset.records import GRASPS_TABLE, GraspRecord
     from omnidex_core.dataset.store import DatasetStore
-    from omnidex_core.plugins import registry
-    from omnidex_core.sim import FCProtocol, SimScene
-    from omnidex_core.sim.validate import dataset_object
+    from omnidex_core.sim import FCProtocol
+    from omnidex_core.sim.validate import SceneCache, dataset_object
 
     warnings.simplefilter("ignore")
     path = sys.argv[1] if len(sys.argv) > 1 else "out/demo"
@@ -33,21 +32,12 @@ def main() -> None:
     store = DatasetStore.open(path)
     records = [GraspRecord.from_row(r) for r in store.read(GRASPS_TABLE).to_pylist()]
     full, steady = FCProtocol(), FCProtocol(steady_stop=True)
-    scenes: dict = {}
+    scenes = SceneCache(sim, full.physics, lambda name: dataset_object(store, name))
     t_full = t_steady = 0.0
     differ: list[str] = []
     held = 0
     for rec in records:
-        key = (rec.hand, rec.object, rec.object_scale)
-        if key not in scenes:
-            asset = dataset_object(store, rec.object)
-            if rec.object_scale != 1.0:
-                asset = asset.scaled(rec.object_scale)
-            scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(), full.physics)
-            backend = registry().create("sims", sim)
-            backend.load(scene)
-            scenes[key] = (backend, scene)
-        backend, scene = scenes[key]
+        backend, scene = scenes.get(rec)
         t0 = time.perf_counter()
         a = full.run(backend, scene, rec.states())
         t1 = time.perf_counter()

@@ -3,10 +3,10 @@
     res = optimise(hand, asset, init, OptimConfig())      # OptimResult: final poses + every energy term (B,)
 
 Energy (``energies.py``): semantic contact alignment of the designated regions (align + touch + normal), DFC of
-their contacts, friction-cone wrench balance, the hinge on the realised affordance vote, hand-into-object and
-object-into-hand penetration, self-penetration and the joint-limit hinge (plus the optional ``resist`` and
-``off_part``), added with ``OptimConfig.weights``. Non-active joints stay at their initial values; active joints are clamped into
-the limits after every step (the hinge keeps the gradient honest between). The learning rates follow a cosine
+their contacts, friction-cone wrench balance, hand-into-object and object-into-hand penetration, self-penetration
+and the joint-limit hinge (optional: ``resist``, ``off_part`` and the hinge on the realised affordance ``vote``),
+added with ``OptimConfig.weights``. Non-active joints stay at their initial values; active joints are clamped
+into the limits after every step (the hinge keeps the gradient honest between). The learning rates follow a cosine
 schedule from ``lr_*`` down to ``lr_* * lr_final``; the penetration weights ramp up from ``pen_ramp_start`` of
 their value to the full value over the first ``pen_ramp`` fraction of the steps (contacts first, then clean up).
 

@@ -24,8 +24,8 @@ from .backend import SimScene
 from .protocols import PROTOCOLS, get_protocol
 from .types import direction_key
 
-__all__ = ["ValidationJob", "validate_unit", "validate_records", "validate_dataset", "validation_summary", "validation_schema",
-           "cohen_kappa", "dataset_object"]
+__all__ = ["ValidationJob", "SceneCache", "validate_unit", "validate_records", "validate_dataset",
+           "validation_summary", "validation_schema", "cohen_kappa", "dataset_object"]
 
 
 @dataclass(frozen=True)
@@ -66,32 +66,52 @@ def validate_unit(job: ValidationJob) -> list[dict[str, Any]]:
     return validate_records(records, job.sim, job.protocol, lambda name: dataset_object(store, name))
 
 
+class SceneCache:
+    """One loaded simulator backend per (hand, object, scale) of the grasp records it is asked for.
+
+        scenes = SceneCache("mujoco", protocol.physics, lambda name: dataset_object(store, name))
+        backend, scene = scenes.get(record)
+        ...
+        scenes.close()
+    """
+
+    def __init__(self, sim: str, physics: Any, load_object: Callable[[str], Any]):
+        self.sim, self.physics, self.load_object = sim, physics, load_object
+        self._scenes: dict[tuple[str, str, float], tuple[Any, SimScene]] = {}
+
+    def get(self, rec: GraspRecord) -> tuple[Any, SimScene]:
+        from ..plugins import registry
+
+        key = (rec.hand, rec.object, rec.object_scale)
+        if key not in self._scenes:
+            asset = self.load_object(rec.object)
+            if rec.object_scale != 1.0:
+                asset = asset.scaled(rec.object_scale)
+            scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(), self.physics)
+            backend = registry().create("sims", self.sim)
+            backend.load(scene)
+            self._scenes[key] = (backend, scene)
+        return self._scenes[key]
+
+    def close(self) -> None:
+        for backend, _ in self._scenes.values():
+            backend.close()
+        self._scenes.clear()
+
+
 def validate_records(records: Sequence[GraspRecord], sim: str, protocol_name: str,
                      load_object: Callable[[str], Any]) -> list[dict[str, Any]]:
     """Validate grasp records in simulator ``sim`` under a protocol; one scene per (hand, object, scale)."""
-    from ..plugins import registry
-
     protocol = get_protocol(protocol_name)
     rows: list[dict[str, Any]] = []
-    scenes: dict[tuple[str, str, float], tuple[Any, SimScene]] = {}
+    scenes = SceneCache(sim, protocol.physics, load_object)
     try:
         for rec in records:
-            key = (rec.hand, rec.object, rec.object_scale)
-            if key not in scenes:
-                asset = load_object(rec.object)
-                if rec.object_scale != 1.0:
-                    asset = asset.scaled(rec.object_scale)
-                scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(),
-                                 protocol.physics)
-                backend = registry().create("sims", sim)
-                backend.load(scene)
-                scenes[key] = (backend, scene)
-            backend, scene = scenes[key]
+            backend, scene = scenes.get(rec)
             result = protocol.run(backend, scene, rec.states())
             rows.append({"grasp_id": rec.grasp_id, **result.to_row(list(protocol.direction_names))})
     finally:
-        for backend, _ in scenes.values():
-            backend.close()
+        scenes.close()
     return rows
 
 
