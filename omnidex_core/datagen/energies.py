@@ -83,10 +83,9 @@ class EnergyWeights(BaseModel):
                         "in-contact object samples on the most-touched other part - soft count on the target "
                         "part + vote_margin), counts in samples of the vote's density (2048 per object); "
                         "energies.vote_margin. Off by default: at weight 1 the README's 15-object LEAP run "
-                        "matched the intended part for 85.5 % of kept grasps instead of 75.9 % (DLR-HIT II: "
-                        "93.3 % instead of 84.8 %), but the optimiser step costs ~50 % more (2.18 -> 1.67 "
-                        "validated grasps/s at 8 per unit) and fc success fell 49.5 -> 44.7 % on the 5-object "
-                        "run (39.1 -> 36.7 % on the 15-object run); docs/datagen.md")
+                        "matched the intended part for 85.6 % of kept grasps instead of 75.9 % (DLR-HIT II: "
+                        "92.3 % instead of 84.9 %), but fc success fell 39.1 -> 35.5 % and the optimiser step "
+                        "costs ~50 % more (the 8-per-unit throughput falls below 2 grasps/s); docs/datagen.md")
     vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
     vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
     vote_margin: float = Field(4.0, ge=0, description="samples the target part must lead by")
