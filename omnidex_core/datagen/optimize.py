@@ -255,20 +255,12 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
     vote = None
 
-    def vote_subset() -> tuple[torch.Tensor, torch.Tensor]:
-        with torch.no_grad():
-            st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
-            pts = vote_all[0][None].expand(B, -1, -1)
-            proxy = (torch.cdist(pts, st.sphere_centers) - st.sphere_radii).amin(-1)
-            idx = proxy.topk(min(cfg.vote_local, pts.shape[1]), dim=-1, largest=False).indices
-            return vote_all[0][idx], vote_all[1][idx]
-
-    def local_subset() -> tuple[torch.Tensor, torch.Tensor | None]:
-        with torch.no_grad():
-            st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
-            proxy = (torch.cdist(geom.points[None].expand(B, -1, -1), st.sphere_centers) - st.sphere_radii).amin(-1)
-            idx = proxy.topk(cfg.pen_obj_local, dim=-1, largest=False).indices
-            return geom.points[idx], (off_all[idx] if off_all is not None else None)
+    @torch.no_grad()
+    def nearest_by_spheres(points: torch.Tensor, k: int) -> torch.Tensor:
+        """(B, k) indices of the samples ``points`` (N, 3) nearest each hand's self-collision spheres."""
+        st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
+        proxy = (torch.cdist(points[None].expand(B, -1, -1), st.sphere_centers) - st.sphere_radii).amin(-1)
+        return proxy.topk(min(k, points.shape[0]), dim=-1, largest=False).indices
 
     for step in range(cfg.steps):
         frac = step / max(1, cfg.steps - 1)
@@ -277,9 +269,11 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
             g["lr"] = lr * scale
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
         if use_local and step % cfg.pen_obj_local_refresh == 0:
-            local, local_off = local_subset()
+            idx = nearest_by_spheres(geom.points, cfg.pen_obj_local)
+            local, local_off = geom.points[idx], (off_all[idx] if off_all is not None else None)
         if use_vote and step % cfg.pen_obj_local_refresh == 0:
-            vote = vote_subset()
+            idx = nearest_by_spheres(vote_all[0], cfg.vote_local)
+            vote = (vote_all[0][idx], vote_all[1][idx])
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
