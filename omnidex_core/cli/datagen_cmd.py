@@ -37,7 +37,7 @@ def resolve_objects(spec: str) -> list[str]:
     return names
 
 
-def parse_weights(items: list[str] | None) -> dict[str, float]:
+def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
     """``["vote=1", "resist=10"]`` -> energy weights over the defaults, checked against ``EnergyWeights``."""
     from ..datagen.energies import EnergyWeights
 
@@ -55,10 +55,10 @@ def parse_weights(items: list[str] | None) -> dict[str, float]:
         except ValueError:
             raise GenerateError(f"--weight {item!r}: {value!r} is not a number") from None
     try:
-        EnergyWeights(**out)
+        checked = EnergyWeights(**out)
     except ValueError as e:
         raise GenerateError(f"--weight: {e}") from None
-    return out
+    return checked.model_dump(include=set(out))  # the fields' own types (vote_hold_designated=0 -> False)
 
 
 def resolve_types(spec: str, hand_name: str) -> list[int]:
