@@ -75,6 +75,8 @@ class OptimConfig(BaseModel):
                              "density: semantics.realised_semantics uses 2048)")
     vote_local: int = Field(256, ge=1, description="per grasp, the vote samples nearest the hand (re-chosen with "
                             "the penetration subset) that the vote term measures every step")
+    vote_start: float = Field(0.0, ge=0, le=1, description="fraction of the steps after which the vote term "
+                              "switches on (0: from the start; the steps before it cost nothing extra)")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
 
@@ -252,6 +254,8 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     off_all = _off_mask(geom, init)
     designated = designated_links(hand, init.target_regions)
     use_vote = bool(cfg.weights.vote) and _vote_part(geom, init) is not None and len(geom.points) > 0
+    vote_from = int(math.ceil(cfg.vote_start * cfg.steps))
+    no_vote = cfg.weights.model_copy(update={"vote": 0.0})
     vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
     vote = None
 
@@ -271,13 +275,15 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         if use_local and step % cfg.pen_obj_local_refresh == 0:
             idx = nearest_by_spheres(geom.points, cfg.pen_obj_local)
             local, local_off = geom.points[idx], (off_all[idx] if off_all is not None else None)
-        if use_vote and step % cfg.pen_obj_local_refresh == 0:
+        voting = use_vote and step >= vote_from
+        if voting and (vote is None or step % cfg.pen_obj_local_refresh == 0):
             idx = nearest_by_spheres(vote_all[0], cfg.vote_local)
             vote = (vote_all[0][idx], vote_all[1][idx])
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
-        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, cfg.weights, ridx, cfg.pen_k, cfg.pen_obj_k,
+        weights = cfg.weights if voting or not use_vote else no_vote
+        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm,
                                designated=designated, vote_points=vote)
         loss = _total(terms, cfg.weights, pen_scale).sum()

@@ -125,3 +125,16 @@ def test_vote_term_moves_a_pinch_across_a_part_boundary_onto_the_target_part(lea
     assert "body" in votes[0.0]  # without the term the vote follows the pads' overlap
     assert votes[1.0] == ["cap"] * 4
     assert all({"thumb", "index"} <= set(f) for f in fingers[1.0])
+
+
+def test_vote_term_switches_on_at_vote_start(leap):
+    asset = capped_box_asset(split_z=0.01)
+    init = pinch_init(leap, asset, [0, 0, 0.004], [-1, 0, 0], [0, 0, -1], batch=2, noise=0.003, seed=0)
+    init = dataclasses.replace(init, config=dataclasses.replace(init.config, part="cap"))
+    geom = object_geometry(asset)
+    run = lambda **kw: optimise(leap, asset, init, OptimConfig(steps=20, **kw), geom)  # noqa: E731
+    off, never, late = run(), run(weights=EnergyWeights(vote=1.0), vote_start=1.0), \
+        run(weights=EnergyWeights(vote=1.0), vote_start=0.5)
+    assert torch.equal(off.q, never.q) and torch.equal(off.wrist_pos, never.wrist_pos)  # never switched on
+    assert not torch.equal(off.wrist_pos, late.wrist_pos)  # on for the last 10 steps
+    assert "vote" in never.energies  # the final energies still report the term
