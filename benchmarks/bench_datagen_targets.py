@@ -32,6 +32,7 @@ def main() -> None:
 
     from omnidex_core.cli.datagen_cmd import parse_weights, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
+    from omnidex_core.datagen.optimize import OptimConfig
     from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
 
     torch.set_num_threads(1)
@@ -46,11 +47,17 @@ def main() -> None:
     ap.add_argument("--out", default=None)
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1,resist=10' "
                     "(EnergyWeights fields)")
+    ap.add_argument("--optim", default="", help="optimiser settings over the defaults, e.g. 'vote_start=0.67' "
+                    "(numeric OptimConfig fields)")
     ap.add_argument("--balance-parts", action="store_true", help="plan each unit's target part (GenerateConfig)")
     args = ap.parse_args()
     out = args.out or f"runs/targets-{args.hand}"
     weights = parse_weights([kv for kv in args.weights.split(",") if kv.strip()])
-    optim = {"weights": weights} if weights else {}
+    pairs = [kv.split("=", 1) for kv in args.optim.split(",") if kv.strip()]
+    optim: dict = {k.strip(): json.loads(v) for k, v in pairs}
+    OptimConfig(**optim)  # fail early, naming the field
+    if weights:
+        optim["weights"] = weights
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=args.balance_parts)
