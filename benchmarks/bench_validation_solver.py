@@ -56,6 +56,7 @@ def main() -> None:
             seconds[i] += time.perf_counter() - t0
         for k, v in reference.items():
             setattr(backend.model.opt, k, v)
+    scenes.close()
     print(f"{len(records)} grasps of {path}, MuJoCo fc, one thread")
     for i, variant in enumerate(rows):
         differ = sum(a != b for a, b in zip(verdicts[0], verdicts[i]))

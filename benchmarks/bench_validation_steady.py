@@ -47,6 +47,7 @@ def main() -> None:
         held += a.success
         if a.success != b.success:
             differ.append(rec.grasp_id)
+    scenes.close()
     n = len(records)
     print(f"{path}: {n} grasps on {sim}, {held} hold under the full protocol")
     print(f"verdicts that differ with steady_stop: {len(differ)} {differ[:5]}")
