@@ -30,9 +30,8 @@ def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import parse_weights, resolve_objects, resolve_types
+    from omnidex_core.cli.datagen_cmd import _optim, parse_optim, parse_weights, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
-    from omnidex_core.datagen.optimize import OptimConfig
     from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
 
     torch.set_num_threads(1)
@@ -49,18 +48,15 @@ def main() -> None:
                     "(EnergyWeights fields)")
     ap.add_argument("--optim", default="", help="optimiser settings over the defaults, e.g. 'vote_start=0.67' "
                     "(numeric OptimConfig fields)")
-    ap.add_argument("--balance-parts", action="store_true", help="plan each unit's target part (GenerateConfig)")
+    ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
+                    "planning them evenly (GenerateConfig.balance_parts=False)")
     args = ap.parse_args()
     out = args.out or f"runs/targets-{args.hand}"
-    weights = parse_weights([kv for kv in args.weights.split(",") if kv.strip()])
-    pairs = [kv.split("=", 1) for kv in args.optim.split(",") if kv.strip()]
-    optim: dict = {k.strip(): json.loads(v) for k, v in pairs}
-    OptimConfig(**optim)  # fail early, naming the field
-    if weights:
-        optim["weights"] = weights
+    split = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
+    optim = _optim(None, parse_weights(split(args.weights)), parse_optim(split(args.optim)))
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
-                         balance_parts=args.balance_parts)
+                         balance_parts=not args.random_parts)
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

@@ -18,9 +18,11 @@ class GenerateError(OmniDexError):
     """Bad arguments to generate / ablate."""
 
 
-def _optim(steps: int | None, weights: dict[str, float]) -> dict:
+def _optim(steps: int | None, weights: dict[str, float], settings: dict | None = None) -> dict:
     """GenerateConfig.optim of the CLI options (empty = the optimiser's defaults)."""
-    out: dict = {} if steps is None else {"steps": steps}
+    out: dict = dict(settings or {})
+    if steps is not None:
+        out["steps"] = steps
     if weights:
         out["weights"] = weights
     return out
@@ -37,28 +39,49 @@ def resolve_objects(spec: str) -> list[str]:
     return names
 
 
-def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
-    """``["vote=1", "resist=10"]`` -> energy weights over the defaults, checked against ``EnergyWeights``."""
-    from ..datagen.energies import EnergyWeights
-
+def _parse_fields(items: list[str] | None, model: type, option: str, example: str, fields: tuple[str, ...],
+                  what: str) -> dict:
+    """``["a=1", "b=2"]`` -> values over ``model``'s defaults, checked by ``model``; errors name the option."""
     out: dict[str, float] = {}
     for item in items or []:
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep or not name:
-            raise GenerateError(f"--weight {item!r}: expected NAME=VALUE, e.g. --weight vote=1")
-        if name not in EnergyWeights.model_fields:
-            raise GenerateError(f"--weight {item!r}: unknown energy term {name!r}; known: "
-                                f"{', '.join(EnergyWeights.model_fields)}")
+            raise GenerateError(f"{option} {item!r}: expected NAME=VALUE, e.g. {option} {example}")
+        if name not in fields:
+            raise GenerateError(f"{option} {item!r}: unknown {what} {name!r}; known: {', '.join(fields)}")
         try:
             out[name] = float(value)
         except ValueError:
-            raise GenerateError(f"--weight {item!r}: {value!r} is not a number") from None
+            raise GenerateError(f"{option} {item!r}: {value!r} is not a number") from None
     try:
-        checked = EnergyWeights(**out)
+        checked = model(**out)
     except ValueError as e:
-        raise GenerateError(f"--weight: {e}") from None
+        raise GenerateError(f"{option}: {e}") from None
     return checked.model_dump(include=set(out))  # the fields' own types (vote_hold_designated=0 -> False)
+
+
+def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
+    """``["vote=1", "resist=10"]`` -> energy weights over the defaults, checked against ``EnergyWeights``."""
+    from ..datagen.energies import EnergyWeights
+
+    return _parse_fields(items, EnergyWeights, "--weight", "vote=1", tuple(EnergyWeights.model_fields),
+                         "energy term")
+
+
+def optim_fields() -> tuple[str, ...]:
+    """The OptimConfig fields ``--optim`` may set: its numeric scalars (weights have ``--weight``)."""
+    from ..datagen.optimize import OptimConfig
+
+    return tuple(n for n, f in OptimConfig.model_fields.items() if f.annotation in (int, float))
+
+
+def parse_optim(items: list[str] | None) -> dict[str, float | int]:
+    """``["vote_start=0.5", "lr_pos=0.003"]`` -> optimiser settings over the defaults, checked by ``OptimConfig``."""
+    from ..datagen.optimize import OptimConfig
+
+    return _parse_fields(items, OptimConfig, "--optim", "vote_start=0.5", optim_fields(),
+                         "optimiser setting")
 
 
 def resolve_types(spec: str, hand_name: str) -> list[int]:
@@ -122,11 +145,14 @@ def attach(app: typer.Typer) -> None:
                                             "method's: 300 ours, 6000 DexGraspNet)."),
         settle: bool = typer.Option(False, "--settle", help="Store each grasp relative to where the object rests "
                                     "after one closing in the validation simulator (sim-in-the-loop refinement)."),
-        balance_parts: bool = typer.Option(False, "--balance-parts", help="Plan target parts so each object's "
-                                           "feasible parts get grasps evenly (else drawn per unit)."),
+        balance_parts: bool = typer.Option(True, "--balance-parts/--random-parts", help="Plan target parts so "
+                                           "each object's feasible parts get grasps evenly, or draw one per unit."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
-                                                   "NAME=VALUE (repeatable), e.g. --weight vote=1 --weight resist=10 "
+                                                   "NAME=VALUE (repeatable), e.g. --weight vote=0 --weight resist=10 "
                                                    "(fields of datagen.energies.EnergyWeights)."),
+        optim: Optional[list[str]] = typer.Option(None, "--optim", help="Optimiser setting over the defaults, "
+                                                  "NAME=VALUE (repeatable), e.g. --optim vote_start=0.5 (numeric "
+                                                  "fields of datagen.optimize.OptimConfig)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -146,7 +172,7 @@ def attach(app: typer.Typer) -> None:
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             optim=_optim(steps, parse_weights(weight)))
+                             optim=_optim(steps, parse_weights(weight), parse_optim(optim)))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
@@ -189,6 +215,10 @@ def attach(app: typer.Typer) -> None:
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight of the omnidex row's "
                                                    "optimiser, NAME=VALUE (repeatable; the DexGraspNet-style rows "
                                                    "keep DexGraspNet's energy)."),
+        optim: Optional[list[str]] = typer.Option(None, "--optim", help="Optimiser setting of the omnidex row, "
+                                                  "NAME=VALUE (repeatable), as for generate."),
+        balance_parts: bool = typer.Option(True, "--balance-parts/--random-parts", help="omnidex row: plan "
+                                           "target parts evenly, or draw one per unit (as for generate)."),
         json_: bool = typer.Option(False, "--json"),
     ):
         """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
@@ -201,8 +231,8 @@ def attach(app: typer.Typer) -> None:
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
-                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim)
-        ours = _optim(steps, parse_weights(weight))
+                    batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, balance_parts=balance_parts)
+        ours = _optim(steps, parse_weights(weight), parse_optim(optim))
         rows = {}
         for method in METHODS:
             cfg = GenerateConfig(method=method, optim=ours if method == "omnidex" else {"steps": steps}, **base)

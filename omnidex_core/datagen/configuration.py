@@ -15,8 +15,9 @@ derives, for one hand:
   Tip Pinch); side -> thumb pad vs the first VF2 digit's side facing it (Adduction Grip: index side vs middle
   side); palm -> the palm region vs the pad of the central VF2 finger;
 - the pregrasp pose and the target part, chosen among :func:`feasible_parts` (affordance compatibility table +
-  the type's object-size range against the part's measured local thickness) uniformly over affordance classes,
-  then uniformly over parts with that affordance.
+  the type's object-size range against the part's measured local thickness + with a hand, the part long enough
+  for the digits that lie side by side on it, :func:`finger_row`) uniformly over affordance classes, then
+  uniformly over parts with that affordance.
 
 All random choices come from the numpy Generator passed in (deterministic given its seed).
 """
@@ -37,7 +38,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..taxonomy.models import GraspType
 
 __all__ = ["DataGenError", "NoSuitablePartError", "f_config", "feasible_parts", "part_compatibility",
-           "part_thickness", "part_spans", "separation_window", "role_links", "AFFORDANCE_RULES", "PartCheck",
+           "part_thickness", "part_spans", "part_length", "finger_row", "FIT_FACTOR", "separation_window",
+           "role_links", "AFFORDANCE_RULES", "PartCheck",
            "joint_fingers", "spread_pose"]
 
 
@@ -72,9 +74,13 @@ AFFORDANCE_RULES: dict[str, dict[str, Any] | None] = {
 SIZE_TOLERANCE = (0.5, 1.5)
 REACH_CLEARANCE = 0.008  # m, = the initial-pose sampler's default clearance
 MIN_FRACTION = 0.05  # a part fits when at least this fraction of its thickness samples lies in the window
+# Side-by-side digits: the part must be at least this fraction of the designated non-opposing fingers' spread at
+# the type's pregrasp pose long (the fingers may adduct and converge somewhat from that pose).
+FIT_FACTOR = 0.6
 _THICKNESS_SAMPLES = 384
 
 _thickness_cache: dict[tuple[str, str], np.ndarray] = {}
+_extent_cache: dict[tuple[str, str], float] = {}
 _hand_cache: dict[tuple[int, str], Any] = {}
 
 
@@ -114,6 +120,37 @@ def part_thickness(asset: "ObjectAsset", part: str) -> np.ndarray:
     first = np.ones(len(r), bool)
     first[1:] = r[1:] != r[:-1]
     return np.sort(sp[first])
+
+
+def part_length(asset: "ObjectAsset", part: str, n: int = 512) -> float:
+    """Longest edge (metres) of the oriented bounding box of ``n`` area-uniform samples of one part (how long a
+    row of side-by-side fingers on it may be). Deterministic, cached per (content hash, part)."""
+    key = (asset.content_hash, part)
+    if key not in _extent_cache:
+        import trimesh
+
+        pts = asset.sample_surface(n, seed=1234, part=part).points
+        _extent_cache[key] = float(max(trimesh.PointCloud(pts).bounding_box_oriented.primitive.extents))
+    return _extent_cache[key]
+
+
+def finger_row(grasp_type: "GraspType | int | str", hand: "HandModel") -> tuple[tuple[str, ...], float]:
+    """The designated digits that lie side by side on the object (every contact digit except the thumb and the
+    first virtual finger, which oppose them) and the largest distance (metres) between their contact regions'
+    centres at the type's pregrasp pose (0 for fewer than two digits)."""
+    t = _grasp_type(grasp_type)
+    key = (id(hand), f"row:{t.id}")
+    if key not in _hand_cache:
+        s = _structure(t, hand)
+        geo = region_geometry(hand, s["pose"])
+        opposing = set(s["mapping"].vf1) | {"thumb", "palm"}
+        row = tuple(f for f in s["fingers"] if f not in opposing)
+        regs = hand.meta.regions
+        cents = [geo.center[[i for i in s["regions"] if regs[i].finger == f]].mean(0) for f in row
+                 if any(regs[i].finger == f for i in s["regions"])]
+        spread = max((float(np.linalg.norm(a - b)) for i, a in enumerate(cents) for b in cents[i + 1:]), default=0.0)
+        _hand_cache[key] = (row, spread)
+    return _hand_cache[key]
 
 
 def _fraction_in(asset: "ObjectAsset", part: str, lo: float, hi: float) -> float:
@@ -165,6 +202,12 @@ def part_compatibility(grasp_type: "GraspType | int | str", asset: "ObjectAsset"
             rng_mm = f"{span.min() * 1000:.0f}-{span.max() * 1000:.0f} mm" if len(span) else "none"
             reason = (f"size: spans across the part {rng_mm}, {frac:.0%} of the surface has one within "
                       f"{lo * 1000:.0f}-{hi * 1000:.0f} mm")
+        if not reason and hand is not None:
+            row, spread = finger_row(t, hand)
+            length = part_length(asset, p.name)
+            if length < FIT_FACTOR * spread:
+                reason = (f"fit: {', '.join(row)} lie {spread * 1000:.0f} mm apart at the pregrasp pose, the part "
+                          f"is {length * 1000:.0f} mm long (needs >= {FIT_FACTOR:.0%} of that)")
         out.append(PartCheck(p.name, aff, not reason, reason, frac))
     return out
 

@@ -79,13 +79,11 @@ class EnergyWeights(BaseModel):
                             "matches the intended part (with resist 30, 200 grasps: weight 0 / 100 / 300 -> "
                             "affordance match 69.5 / 71.5 / 73.5 %, fc 66 / 66.5 / 59.5 %)")
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
-    vote: float = Field(0.0, ge=0, description="hinge on the realised affordance vote: relu(soft count of "
+    vote: float = Field(1.0, ge=0, description="hinge on the realised affordance vote: relu(soft count of "
                         "in-contact object samples on the most-touched other part - soft count on the target "
                         "part + vote_margin), counts in samples of the vote's density (2048 per object); "
-                        "energies.vote_margin. Off by default: at weight 1 the README's 15-object LEAP run "
-                        "matched the intended part for 85.6 % of kept grasps instead of 75.9 % (DLR-HIT II: "
-                        "92.3 % instead of 84.9 %), but fc success fell 39.1 -> 35.5 % and the optimiser step "
-                        "costs ~50 % more (the 8-per-unit throughput falls below 2 grasps/s); docs/datagen.md")
+                        "energies.vote_margin. With OptimConfig.vote_start 0.67 (the default) it acts in the last "
+                        "third of the steps; 0 = off (docs/datagen.md, 'the vote term')")
     vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
     vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
     vote_margin: float = Field(4.0, ge=0, description="samples the target part must lead by")

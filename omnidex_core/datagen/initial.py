@@ -58,6 +58,8 @@ class InitialSamplerConfig(BaseModel):
     noise: float = Field(0.004, ge=0)  # grasp-centre noise (m, per axis)
     collision_threshold: int = Field(1, ge=1)  # tau: keep count < tau (1 = no colliding link)
     oversample: float = Field(2.0, ge=1)
+    min_candidates: int = Field(16, ge=1, description="candidates per round at least (a unit of 2 grasps on a "
+                                "small part otherwise gives up after 8: a bottle cap's pinch failed 2 of 5 seeds)")
     rolls: int = Field(8, ge=1)
     blends: int = Field(3, ge=1)  # finger openings tried per candidate: aperture-fitting .. fully open
     max_rounds: int = Field(5, ge=1)
@@ -253,7 +255,7 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     n_kept, rounds, tried, roll_ok, roll_tot, n_passed_total = 0, 0, 0, 0, 0, 0
     while n_kept < cfg.batch and rounds < cfg.max_rounds:
         rounds += 1
-        M = int(math.ceil(cfg.batch * cfg.oversample))
+        M = max(int(math.ceil(cfg.batch * cfg.oversample)), cfg.min_candidates)
         tried += M
         j = torch.as_tensor(rng.integers(n_pairs, size=M), device=dev)
         p, nr = P_all[j].clone(), N_all[j].clone()

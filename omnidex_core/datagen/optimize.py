@@ -75,8 +75,9 @@ class OptimConfig(BaseModel):
                              "density: semantics.realised_semantics uses 2048)")
     vote_local: int = Field(256, ge=1, description="per grasp, the vote samples nearest the hand (re-chosen with "
                             "the penetration subset) that the vote term measures every step")
-    vote_start: float = Field(0.0, ge=0, le=1, description="fraction of the steps after which the vote term "
-                              "switches on (0: from the start; the steps before it cost nothing extra)")
+    vote_start: float = Field(0.67, ge=0, le=1, description="fraction of the steps after which the vote term "
+                              "switches on (0: from the start; the steps before it cost nothing extra). 0.67 keeps "
+                              "most of the term's affordance gain for a fraction of its fc and time cost")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
 

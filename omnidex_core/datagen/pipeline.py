@@ -52,11 +52,10 @@ class GenerateConfig(BaseModel):
     sampler: dict[str, Any] = Field(default_factory=dict, description="Tax-DFCSampler / AC-Sampler settings")
     settle: bool = Field(False, description="run each grasp's closing once in the validation simulator and store "
                          "it relative to where the object came to rest (datagen.settle; needs sim)")
-    balance_parts: bool = Field(False, description="omnidex: plan each unit's target part so that every object's "
+    balance_parts: bool = Field(True, description="omnidex: plan each unit's target part so that every object's "
                                 "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
-                                "from uniform 0.138 -> 0.040 on the README's 15-object run, but the realised "
-                                "fingers match less often on the small parts it adds; docs/datagen.md); False: "
-                                "each unit draws its part at random (f_config)")
+                                "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
+                                "False: each unit draws its part at random (f_config)")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
 
     @model_validator(mode="after")

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from omnidex_core.datagen.configuration import NoSuitablePartError, f_config, feasible_parts
+from omnidex_core.datagen.configuration import (FIT_FACTOR, NoSuitablePartError, f_config, feasible_parts,
+                                                 finger_row, part_compatibility, part_length)
 from omnidex_core.datagen.dfc import dfc_energy
 from omnidex_core.errors import OmniDexError
 from omnidex_core.taxonomy import feasible_types
@@ -158,6 +159,24 @@ def test_part_choice_is_uniform_over_affordances_and_deterministic():
     a = [f_config(9, h, mug, np.random.default_rng(11)).part for _ in range(3)]
     b = [f_config(9, h, mug, np.random.default_rng(11)).part for _ in range(3)]
     assert a == b
+
+
+def test_a_part_too_short_for_the_fingers_side_by_side_is_ruled_out_for_that_type_only():
+    h = hand("leap")
+    spray = obj("spray_bottle_000")
+    nozzle = part_length(spray, "nozzle")
+    assert 0.01 < nozzle < 0.02  # ~1.5 cm
+    row, spread = finger_row(14, h)  # Tripod: index and middle side by side, opposite the thumb
+    assert row == ("index", "middle") and 0.03 < spread < 0.06
+    assert finger_row(9, h) == (("index",), 0.0)  # Palmar Pinch: one finger opposes the thumb
+    assert nozzle < FIT_FACTOR * spread
+    check = {c.part: c for c in part_compatibility(14, spray, h)}["nozzle"]
+    assert not check.ok and check.reason.startswith("fit:") and "index, middle" in check.reason
+    assert "nozzle" not in feasible_parts(14, spray, h)
+    assert "nozzle" in feasible_parts(9, spray, h)  # a pinch fits on it
+    assert "nozzle" in feasible_parts(14, spray)  # without a hand there is no finger row to check
+    # a long part takes the whole row: three LEAP fingers side by side on a 20 cm pan handle
+    assert "handle" in feasible_parts(7, obj("pan_000"), h)
 
 
 def test_infeasible_type_on_a_hand_is_a_clear_error():

@@ -66,7 +66,7 @@ def test_energies_and_gradients_are_finite(leap, box, geom):
     assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "pen",
                           "pen_obj", "spen", "joints"}
     assert set(grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights())) == \
-        set(terms) - {"resist", "off_part", "vote"}  # off by default
+        set(terms) - {"resist", "off_part"}  # off by default (the vote term is on)
     total = weighted_sum(terms, weights)
     assert total.shape == (4,) and torch.isfinite(total).all()
     total.sum().backward()

@@ -119,7 +119,7 @@ def test_vote_term_moves_a_pinch_across_a_part_boundary_onto_the_target_part(lea
     geom = object_geometry(asset)
     votes, fingers = {}, {}
     for w in (0.0, 1.0):
-        res = optimise(leap, asset, init, OptimConfig(steps=150, weights=EnergyWeights(vote=w)), geom)
+        res = optimise(leap, asset, init, OptimConfig(steps=150, weights=EnergyWeights(vote=w), vote_start=0.0), geom)
         sem = realised_semantics(leap, asset, derive_states(leap, asset, res))
         votes[w], fingers[w] = sem.affordance_vote, sem.contact_fingers
     assert "body" in votes[0.0]  # without the term the vote follows the pads' overlap
@@ -133,7 +133,7 @@ def test_vote_term_switches_on_at_vote_start(leap):
     init = dataclasses.replace(init, config=dataclasses.replace(init.config, part="cap"))
     geom = object_geometry(asset)
     run = lambda **kw: optimise(leap, asset, init, OptimConfig(steps=20, **kw), geom)  # noqa: E731
-    off, never, late = run(), run(weights=EnergyWeights(vote=1.0), vote_start=1.0), \
+    off, never, late = run(weights=EnergyWeights(vote=0.0)), run(weights=EnergyWeights(vote=1.0), vote_start=1.0), \
         run(weights=EnergyWeights(vote=1.0), vote_start=0.5)
     assert torch.equal(off.q, never.q) and torch.equal(off.wrist_pos, never.wrist_pos)  # never switched on
     assert not torch.equal(off.wrist_pos, late.wrist_pos)  # on for the last 10 steps

@@ -167,14 +167,21 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     out = tmp_path / "w"
     res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
-                              "--weight", "vote=1", "--weight", "resist=2.5", "--json"])
+                              "--weight", "vote=1", "--weight", "resist=2.5", "--optim", "vote_start=0.5",
+                              "--optim", "vote_local=128", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
-    assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}}
-    for arg, words in (("votes=1", ["unknown energy term", "'votes'", "vote"]), ("vote", ["NAME=VALUE"]),
-                       ("vote=x", ["not a number"]), ("vote=-1", ["vote", "greater than or equal"])):
+    assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
+                               "vote_local": 128}
+    assert isinstance(params["optim"]["vote_local"], int)
+    for opt, arg, words in (("--weight", "votes=1", ["unknown energy term", "'votes'", "vote"]),
+                            ("--weight", "vote", ["NAME=VALUE"]), ("--weight", "vote=x", ["not a number"]),
+                            ("--weight", "vote=-1", ["vote", "greater than or equal"]),
+                            ("--optim", "weights=1", ["unknown optimiser setting", "vote_start"]),
+                            ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
+                            ("--optim", "steps=2.5", ["--optim", "steps"])):
         bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
-                                  str(tmp_path / "bad"), "--weight", arg])
+                                  str(tmp_path / "bad"), opt, arg])
         assert bad.exit_code == 2, bad.output
         assert all(w in bad.stderr for w in words), bad.stderr
 
