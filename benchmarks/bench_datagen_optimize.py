@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "datagen"
 
 from optim_scenes import make_leap, pinch_init  # noqa: E402
 
-from omnidex_core.cli.datagen_cmd import parse_weights  # noqa: E402
+from omnidex_core.cli.datagen_cmd import _optim, parse_optim, parse_weights  # noqa: E402
 from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import derive_states  # noqa: E402
@@ -36,19 +36,16 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1'")
-    ap.add_argument("--vote-local", type=int, default=None, help="OptimConfig.vote_local")
+    ap.add_argument("--optim", default="", help="optimiser settings over the defaults, e.g. 'vote_start=0,"
+                    "vote_local=128' (numeric OptimConfig fields)")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     hand = make_leap()
     asset = registry().create("objects", "builtin").load(a.object)
     c = asset.center_mass
     init = pinch_init(hand, asset, [c[0], c[1], c[2]], [0, 1, 0], [0, 0, -1], batch=a.batch, noise=0.005)
-    over: dict = {"weights": parse_weights([kv for kv in a.weights.split(",") if kv.strip()])}
-    if a.steps is not None:
-        over["steps"] = a.steps
-    if a.vote_local is not None:
-        over["vote_local"] = a.vote_local
-    cfg = OptimConfig(**over)
+    split = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
+    cfg = OptimConfig(**_optim(a.steps, parse_weights(split(a.weights)), parse_optim(split(a.optim))))
     geom = object_geometry(asset, cfg.n_object_points)
     optimise(hand, asset, init, OptimConfig(steps=2), geom)  # warm-up
     if a.profile:
