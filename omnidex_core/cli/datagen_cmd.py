@@ -18,7 +18,7 @@ class GenerateError(OmniDexError):
     """Bad arguments to generate / ablate."""
 
 
-def _optim(steps: int | None, weights: dict[str, float], settings: dict | None = None) -> dict:
+def optim_settings(steps: int | None, weights: dict[str, float], settings: dict | None = None) -> dict:
     """GenerateConfig.optim of the CLI options (empty = the optimiser's defaults)."""
     out: dict = dict(settings or {})
     if steps is not None:
@@ -172,7 +172,7 @@ def attach(app: typer.Typer) -> None:
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             optim=_optim(steps, parse_weights(weight), parse_optim(optim)))
+                             optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
@@ -232,7 +232,7 @@ def attach(app: typer.Typer) -> None:
         st.registry.get("hands", hand)
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
                     batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, balance_parts=balance_parts)
-        ours = _optim(steps, parse_weights(weight), parse_optim(optim))
+        ours = optim_settings(steps, parse_weights(weight), parse_optim(optim))
         rows = {}
         for method in METHODS:
             cfg = GenerateConfig(method=method, optim=ours if method == "omnidex" else {"steps": steps}, **base)

@@ -58,8 +58,9 @@ class InitialSamplerConfig(BaseModel):
     noise: float = Field(0.004, ge=0)  # grasp-centre noise (m, per axis)
     collision_threshold: int = Field(1, ge=1)  # tau: keep count < tau (1 = no colliding link)
     oversample: float = Field(2.0, ge=1)
-    min_candidates: int = Field(16, ge=1, description="candidates per round at least (a unit of 2 grasps on a "
-                                "small part otherwise gives up after 8: a bottle cap's pinch failed 2 of 5 seeds)")
+    min_candidates: int = Field(16, ge=1, description="candidates per round at least: at batch 2 a round would "
+                                "be 4 candidates, and two rounds without a pass give up (a pinch on a bottle cap "
+                                "then failed 4 of 10 seeds, 2 of 10 with 16)")
     rolls: int = Field(8, ge=1)
     blends: int = Field(3, ge=1)  # finger openings tried per candidate: aperture-fitting .. fully open
     max_rounds: int = Field(5, ge=1)
