@@ -60,7 +60,7 @@ class InitialSamplerConfig(BaseModel):
     oversample: float = Field(2.0, ge=1)
     min_candidates: int = Field(16, ge=1, description="candidates per round at least: at batch 2 a round would "
                                 "be 4 candidates, and two rounds without a pass give up (a pinch on a bottle cap "
-                                "then failed 4 of 10 seeds, 2 of 10 with 16)")
+                                "then failed for 2 of 5 seeds; 2 of 10 with 16)")
     rolls: int = Field(8, ge=1)
     blends: int = Field(3, ge=1)  # finger openings tried per candidate: aperture-fitting .. fully open
     max_rounds: int = Field(5, ge=1)

@@ -161,9 +161,7 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                                                  exclude_links=designated)
     if w.vote and _vote_part(geom, init) is not None and len(geom.points):
         if vote_points is None:
-            n = min(len(geom.points), OptimConfig.model_fields["vote_points"].default)
-            vote_points = (geom.points[None, :n].expand(q.shape[0], -1, -1),
-                           geom.labels[None, :n].expand(q.shape[0], -1))
+            vote_points = _vote_samples(geom, OptimConfig.model_fields["vote_points"].default, q.shape[0])
         if w.vote_hold_designated and designated is None:
             designated = designated_links(hand, init.target_regions)
         terms["vote"] = vote_margin(st, hand, vote_points[0], vote_points[1], _vote_part(geom, init),
@@ -174,6 +172,12 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     if w.joints:
         terms["joints"] = joint_limits(q, hand)
     return terms
+
+
+def _vote_samples(geom: ObjectGeometry, n: int, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """The first ``n`` samples of ``geom`` and their part labels, for every grasp: (B, n, 3), (B, n)."""
+    n = min(len(geom.points), n)
+    return geom.points[None, :n].expand(batch, -1, -1), geom.labels[None, :n].expand(batch, -1)
 
 
 def _vote_part(geom: ObjectGeometry, init: InitialPoses) -> int | None:
@@ -297,8 +301,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     with torch.no_grad():
         R = rot6d_to_matrix(rot)
         q = full_q(qa)
-        final_vote = None if vote_all is None else (vote_all[0][None].expand(B, -1, -1),
-                                                     vote_all[1][None].expand(B, -1))
+        final_vote = _vote_samples(geom, cfg.vote_points, B) if use_vote else None
         terms = grasp_energies(hand, geom, pos, R, q, init, cfg.weights, ridx, vote_points=final_vote)
         terms = {k: v.detach() for k, v in terms.items()}
         terms["total"] = _total(terms, cfg.weights)

@@ -84,7 +84,7 @@ def test_vote_margin_is_zero_once_the_target_part_leads_and_pushes_only_the_free
     on_other = vote_margin(st, leap, pts, torch.ones(1, n, dtype=torch.long), part=0, n_parts=2, margin=2.0)
     assert float(on_other.detach()) == pytest.approx(n + 2.0, abs=0.6)
     on_target = vote_margin(st, leap, pts, torch.zeros(1, n, dtype=torch.long), part=0, n_parts=2, margin=2.0)
-    assert float(on_target) == 0.0  # the target part leads by more than the margin: no gradient, no pull
+    assert float(on_target.detach()) == 0.0  # the target part leads by more than the margin: no gradient, no pull
     # the gradient moves the hand off the other part ...
     on_other.sum().backward()
     assert float(pos.grad.norm()) > 0
