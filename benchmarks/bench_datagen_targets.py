@@ -50,13 +50,15 @@ def main() -> None:
                     "(numeric OptimConfig fields)")
     ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
                     "planning them evenly (GenerateConfig.balance_parts=False)")
+    ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
+                    "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
     out = args.out or f"runs/targets-{args.hand}"
     split = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
     optim = optim_settings(None, parse_weights(split(args.weights)), parse_optim(split(args.optim)))
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
-                         balance_parts=not args.random_parts)
+                         balance_parts=not args.random_parts, settle=args.settle)
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

@@ -143,8 +143,9 @@ def attach(app: typer.Typer) -> None:
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
                                             "method's: 300 ours, 6000 DexGraspNet)."),
-        settle: bool = typer.Option(False, "--settle", help="Store each grasp relative to where the object rests "
-                                    "after one closing in the validation simulator (sim-in-the-loop refinement)."),
+        settle: bool = typer.Option(False, "--settle", help="Store each grasp as one closing in the validation "
+                                    "simulator left it (fingers where they stopped, relative to where the object "
+                                    "rests), unless that loses the object or an intended finger or part."),
         balance_parts: bool = typer.Option(True, "--balance-parts/--random-parts", help="Plan target parts so "
                                            "each object's feasible parts get grasps evenly, or draw one per unit."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "

@@ -2,12 +2,24 @@
 
 The fc test floats the object without gravity, so whatever the squeeze presses unevenly moves it before any
 disturbance is applied; the displacement limits count from the reset. The settle runs each grasp's closing
-(pregrasp -> grasp -> squeeze, :meth:`FCProtocol.close`) once in a simulator, reads where the object came to rest
-and re-expresses the three hand states in that object frame: the stored grasp is the one the squeeze actually
-arrives at, relative to the object. Validation then starts from a fresh reset as always.
+(pregrasp -> grasp -> squeeze, :meth:`FCProtocol.close`) once in a simulator, holds the squeeze ``hold_steps``
+more steps, and stores the hand as the closing left it, relative to where the object came to rest:
 
-Measured on the optimiser benchmark set (docs/datagen.md): +2.5 to +7 points of MuJoCo fc success; a second settle
-gives nothing more. It ties the stored grasps to one simulator's contact dynamics (the one named by
+* grasp: the grasp's wrist with the joints where the fingers actually stopped (``SimBackend.joint_positions``;
+  a finger pressing on the object lags its squeeze target), so the stored grasp touches the object where the
+  simulated squeeze found its balance;
+* squeeze: the commanded squeeze (the same joint targets, so it presses with the forces that balanced there);
+* pregrasp: the pregrasp shifted by the same joint change as the grasp (clamped to ``limits``), so the approach
+  keeps its shape.
+
+Validation then starts from a fresh reset as always. A settled grasp shows what the simulated closing did, which
+is not always what was intended: a designated finger the object slid away from no longer touches it. The pipeline
+therefore keeps a grasp's settled states only where :func:`keep_settled` says so (the closing did not lose the
+object, and the settled grasp realises the intended fingers and part wherever the optimised one did).
+
+Measured on the README's 5-object LEAP run (1127 grasps, docs/datagen.md, "Physics settle"): MuJoCo fc 49.0 % as
+optimised, 54.8 % with every grasp settled but realised fingers (kept grasps) 93.5 -> 77.7 %, 51.5 % with the
+keep rule and fingers 95.3 %. It ties the stored grasps to one simulator's contact dynamics (the one named by
 ``GenerateConfig.sim``), which is why it is off by default.
 """
 
@@ -21,12 +33,12 @@ import torch
 from ..sim import GraspStates, HandPose, Pose
 from ..sim.protocols import FCProtocol
 from .states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
-from .types import GraspBatch
+from .types import GraspBatch, RealisedSemantics
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..sim.backend import SimBackend
 
-__all__ = ["settle_batch", "in_object_frame"]
+__all__ = ["settle_batch", "in_object_frame", "keep_settled", "select_grasps"]
 
 
 def in_object_frame(qpos: torch.Tensor, pos: torch.Tensor, rot: torch.Tensor) -> torch.Tensor:
@@ -45,20 +57,69 @@ def _states(batch: GraspBatch, i: int) -> GraspStates:
                          for x in (batch.pregrasp, batch.grasp, batch.squeeze)))
 
 
-def settle_batch(batch: GraspBatch, backend: "SimBackend", protocol: FCProtocol | None = None
+def settle_batch(batch: GraspBatch, backend: "SimBackend", protocol: FCProtocol | None = None,
+                 hold_steps: int = 50, limits: tuple[torch.Tensor, torch.Tensor] | None = None
                  ) -> tuple[GraspBatch, list[Pose]]:
-    """Settle every grasp of ``batch`` on a backend loaded with its object (see module doc). Returns the
-    re-expressed states and, per grasp, where the closing left the object (relative to its reset pose)."""
+    """Settle every grasp of ``batch`` on a backend loaded with its object (see module doc). Returns the settled
+    states and, per grasp, where the closing left the object (relative to its reset pose, which is the identity
+    for the protocol's reset). ``limits``: the hand's (lower, upper) joint limits, for the shifted pregrasp."""
     protocol = protocol or FCProtocol()
     rests: list[Pose] = []
+    joints: list[np.ndarray] = []
     for i in range(batch.grasp.shape[0]):
-        start = protocol.close(backend, _states(batch, i))
+        states = _states(batch, i)
+        start = protocol.close(backend, states)
+        backend.step(hold_steps)
         now = backend.object_pose()
-        if not np.isfinite(now.pos).all() or not np.isfinite(now.quat).all():
-            now = start  # a diverged closing: keep the grasp as optimised (validation will reject it)
+        q = np.asarray(backend.joint_positions(), dtype=float)
+        if not (np.isfinite(now.pos).all() and np.isfinite(now.quat).all() and np.isfinite(q).all()):
+            now, q = start, states.grasp.joints  # a diverged closing: keep the grasp (validation will reject it)
         rests.append(now)
+        joints.append(q)
     dtype, device = batch.grasp.dtype, batch.grasp.device
     pos = torch.tensor(np.array([p.pos for p in rests]), dtype=dtype, device=device)
     quat = torch.tensor(np.array([p.quat for p in rests]), dtype=dtype, device=device)
     rot = quat_wxyz_to_rotmat(quat / quat.norm(dim=-1, keepdim=True))
-    return GraspBatch(*(in_object_frame(x, pos, rot) for x in (batch.pregrasp, batch.grasp, batch.squeeze))), rests
+    q_rest = torch.tensor(np.array(joints), dtype=dtype, device=device).reshape(batch.grasp.shape[0], -1)
+    grasp = batch.grasp.clone()
+    shift = q_rest - grasp[:, 7:]
+    grasp[:, 7:] = q_rest
+    pregrasp = batch.pregrasp.clone()
+    pregrasp[:, 7:] = pregrasp[:, 7:] + shift
+    if limits is not None:
+        lo, hi = (x.to(dtype=dtype, device=device) for x in limits)
+        pregrasp[:, 7:] = torch.maximum(torch.minimum(pregrasp[:, 7:], hi), lo)
+    return GraspBatch(*(in_object_frame(x, pos, rot) for x in (pregrasp, grasp, batch.squeeze))), rests
+
+
+def keep_settled(rests: list[Pose], optimised: RealisedSemantics, settled: RealisedSemantics,
+                 fingers: set[str] | frozenset[str], part: str | None, protocol: FCProtocol | None = None
+                 ) -> list[bool]:
+    """Per grasp, whether to store its settled states: the closing left the object within the protocol's limits
+    (``FCProtocol.moved_too_far`` from the reset pose), and the settled grasp realises the intended ``fingers``
+    (all of them in contact) and ``part`` (the affordance vote) wherever the optimised grasp did."""
+    protocol = protocol or FCProtocol()
+    origin = Pose.identity()
+    out = []
+    for i, rest in enumerate(rests):
+        lost = protocol.moved_too_far(origin, rest)
+        kept_fingers = fingers <= set(settled.contact_fingers[i]) or not fingers <= set(optimised.contact_fingers[i])
+        kept_part = part is None or settled.affordance_vote[i] == part or optimised.affordance_vote[i] != part
+        out.append(not lost and kept_fingers and kept_part)
+    return out
+
+
+def select_grasps(keep: list[bool], settled: tuple[GraspBatch, RealisedSemantics],
+                  optimised: tuple[GraspBatch, RealisedSemantics]) -> tuple[GraspBatch, RealisedSemantics]:
+    """Per grasp the settled states and semantics where ``keep``, else the optimised ones."""
+    (sb, ss), (ob, os_) = settled, optimised
+    m = torch.tensor(keep, dtype=torch.bool, device=sb.grasp.device)[:, None]
+    batch = GraspBatch(*(torch.where(m, a, b) for a, b in ((sb.pregrasp, ob.pregrasp), (sb.grasp, ob.grasp),
+                                                           (sb.squeeze, ob.squeeze))))
+    pick = lambda a, b: [x if k else y for k, x, y in zip(keep, a, b)]  # noqa: E731
+    km = torch.tensor(keep, dtype=torch.bool, device=ss.max_penetration.device)
+    sem = RealisedSemantics(pick(ss.contact_links, os_.contact_links), pick(ss.contact_fingers, os_.contact_fingers),
+                            pick(ss.palm_contact, os_.palm_contact), pick(ss.part_counts, os_.part_counts),
+                            pick(ss.affordance_vote, os_.affordance_vote),
+                            torch.where(km, ss.max_penetration, os_.max_penetration))
+    return batch, sem

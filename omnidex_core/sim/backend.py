@@ -122,6 +122,11 @@ class SimBackend(ABC):
     def contacts(self, margin: float = 0.0) -> list[Contact]:
         """Hand contacts (with the object or other hand links) with distance below ``margin``."""
 
+    @abstractmethod
+    def joint_positions(self) -> np.ndarray:
+        """Current actuated joint angles (n_dof,), in the hand's joint order (where the fingers are, not where
+        their targets are: a finger stopped by the object lags its target)."""
+
     def save_state(self) -> Any | None:
         """Optional: an opaque snapshot of the whole simulation state from which :meth:`restore_state` continues
         bit-for-bit as the original would. Backends that cannot restore exactly return None (the default), and

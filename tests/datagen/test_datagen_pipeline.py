@@ -198,3 +198,22 @@ def test_ablate_cli_gives_energy_weights_to_the_omnidex_row_only(tmp_path, monke
     assert DatasetStore.open(out / "omnidex").manifest.params["optim"] == {"steps": 3, "weights": {"vote": 1.0}}
     for method in ("dexgraspnet", "dexgraspnet_tax_dfc", "dexgraspnet_ac"):
         assert DatasetStore.open(out / method).manifest.params["optim"] == {"steps": 3}
+
+
+def test_settled_run_stores_semantics_of_the_stored_states(tmp_path):
+    """With the physics settle on, each stored grasp (settled or kept as optimised) carries the realised
+    semantics of its own stored grasp state."""
+    import torch
+
+    from omnidex_core.datagen.semantics import realised_semantics
+
+    out = tmp_path / "ds"
+    run = run_generate(out, _cfg(types=[12], settle=True))
+    grasps = DatasetStore.open(out).read(GRASPS_TABLE).to_pylist()
+    assert run.grasps == len(grasps) == 2 and run.seconds.get("settle", 0) > 0
+    hand = registry().create("hands", "leap")
+    asset = registry().create("objects", "builtin").load(OBJECT)
+    qpos = torch.tensor([g["grasp_qpos"] for g in grasps], dtype=hand.dtype)
+    sem = realised_semantics(hand, asset, qpos)
+    assert [sorted(f) for f in sem.contact_fingers] == [g["contact_fingers"] for g in grasps]
+    assert sem.affordance_vote == [g["affordance_vote"] for g in grasps]

@@ -58,3 +58,59 @@ def test_settled_grasp_no_longer_pushes_the_object_when_closing(leap, power_gras
 def test_settle_needs_a_simulator():
     with pytest.raises(ValueError, match="settle"):
         GenerateConfig(objects=["box_000"], types=[12], sim=None, settle=True)
+
+
+def test_settled_grasp_is_where_the_fingers_stopped(leap, power_grasp):
+    """The settled grasp holds the joints the closing arrived at (lagging the squeeze targets where the fingers
+    press), the squeeze keeps its targets, and the pregrasp moves with the grasp; closing the settled grasp again
+    brings the fingers back to the same joints."""
+    protocol = FCProtocol()
+    batch = GraspBatch(*(torch.tensor(s.as_qpos())[None] for s in
+                         (power_grasp.pregrasp, power_grasp.grasp, power_grasp.squeeze)))
+    with registry().create("sims", "mujoco") as backend:
+        backend.load(SimScene(leap, "cylinder", [cylinder()], protocol.physics))
+        settled, _ = settle_batch(batch, backend, protocol, limits=(leap.lower, leap.upper))
+        q_settled = settled.grasp[0, 7:].numpy()
+        gap = power_grasp.squeeze.joints - q_settled
+        assert np.abs(gap).max() > 0.05  # some finger is held back by the cylinder
+        assert np.allclose(settled.squeeze[0, 7:].numpy(), power_grasp.squeeze.joints)
+        assert np.allclose((settled.pregrasp - settled.grasp)[0, 7:].numpy(),
+                           power_grasp.pregrasp.joints - power_grasp.grasp.joints, atol=1e-9)
+        states = GraspStates(*(HandPose.from_qpos(x[0].numpy()) for x in
+                               (settled.pregrasp, settled.grasp, settled.squeeze)))
+        protocol.close(backend, states)
+        backend.step(50)
+        assert np.abs(backend.joint_positions() - q_settled).max() < 0.02
+
+
+def _sem(fingers: list[list[str]], votes: list[str]):
+    from omnidex_core.datagen.types import RealisedSemantics
+
+    return RealisedSemantics([list(f) for f in fingers], fingers, [False] * len(fingers), [{} for _ in fingers],
+                             votes, torch.zeros(len(fingers)))
+
+
+def test_keep_settled_only_where_nothing_intended_is_lost():
+    from omnidex_core.datagen.settle import keep_settled
+    from omnidex_core.sim import Pose
+
+    still, lost = Pose.identity(), Pose(np.array([0.0, 0.06, 0.0]), np.array([1.0, 0.0, 0.0, 0.0]))
+    optimised = _sem([["index", "thumb"], ["index", "thumb"], ["index"], ["index", "thumb"], ["index", "thumb"]],
+                     ["handle", "handle", "handle", "body", "handle"])
+    settled = _sem([["index", "middle", "thumb"], ["thumb"], ["index"], ["index", "thumb"], ["index", "thumb"]],
+                   ["handle", "handle", "body", "handle", "handle"])
+    keep = keep_settled([still, still, still, still, lost], optimised, settled, {"index", "thumb"}, "handle")
+    # 0: nothing lost (an extra finger is fine); 1: the index finger no longer touches; 2: never had the thumb,
+    # but the part vote moved off the handle; 3: reaches the handle now; 4: the closing lost the object (6 cm)
+    assert keep == [True, False, False, True, False]
+
+
+def test_select_grasps_takes_rows_from_each_side():
+    from omnidex_core.datagen.settle import select_grasps
+
+    a = GraspBatch(*(torch.zeros(3, 9) for _ in range(3)))
+    b = GraspBatch(*(torch.ones(3, 9) for _ in range(3)))
+    batch, sem = select_grasps([True, False, True], (a, _sem([["a"]] * 3, ["x"] * 3)),
+                               (b, _sem([["b"]] * 3, ["y"] * 3)))
+    assert batch.grasp[:, 0].tolist() == [0.0, 1.0, 0.0] and batch.squeeze[:, 0].tolist() == [0.0, 1.0, 0.0]
+    assert sem.contact_fingers == [["a"], ["b"], ["a"]] and sem.affordance_vote == ["x", "y", "x"]
