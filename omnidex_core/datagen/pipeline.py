@@ -51,8 +51,8 @@ class GenerateConfig(BaseModel):
     protocol: str = "fc"
     sampler: dict[str, Any] = Field(default_factory=dict, description="Tax-DFCSampler / AC-Sampler settings")
     settle: bool = Field(False, description="run each grasp's closing once in the validation simulator and store "
-                         "it as the closing left it, relative to where the object came to rest, where that keeps "
-                         "the object and the intended fingers and part (datagen.settle; needs sim)")
+                         "it as the closing left it, relative to where the object came to rest, where that still "
+                         "touches the object with the intended fingers and part (datagen.settle; needs sim)")
     balance_parts: bool = Field(True, description="omnidex: plan each unit's target part so that every object's "
                                 "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
                                 "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
@@ -215,11 +215,11 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
         closing = FCProtocol()
         with registry().create("sims", cfg.sim) as backend:
             backend.load(SimScene(hand, unit.object, asset.convex_pieces(), closing.physics))
-            settled, rests = settle_batch(batch, backend, closing, limits=(hand.lower, hand.upper))
+            settled, _ = settle_batch(batch, backend, closing, limits=(hand.lower, hand.upper))
         timings["settle"] = time.perf_counter() - t_settle
         t += timings["settle"]
         sem_settled = realised_semantics(hand, asset, settled)
-        keep = keep_settled(rests, sem, sem_settled, set(config.active_fingers), config.part, closing)
+        keep = keep_settled(sem, sem_settled, set(config.active_fingers), config.part)
         batch, sem = select_grasps(keep, (settled, sem_settled), (batch, sem))
     timings["semantics"] = time.perf_counter() - t
     energies = {k: v.detach().cpu().numpy() for k, v in res.energies.items()}

@@ -14,8 +14,8 @@ more steps, and stores the hand as the closing left it, relative to where the ob
 
 Validation then starts from a fresh reset as always. A settled grasp shows what the simulated closing did, which
 is not always what was intended: a designated finger the object slid away from no longer touches it. The pipeline
-therefore keeps a grasp's settled states only where :func:`keep_settled` says so (the closing did not lose the
-object, and the settled grasp realises the intended fingers and part wherever the optimised one did).
+therefore keeps a grasp's settled states only where :func:`keep_settled` says so (the settled grasp still touches
+the object, and it realises the intended fingers and part wherever the optimised one did).
 
 Measured on the README's 5-object LEAP run (1127 grasps, docs/datagen.md, "Physics settle"): MuJoCo fc 49.0 % as
 optimised, 54.8 % with every grasp settled but realised fingers (kept grasps) 93.5 -> 77.7 %, 51.5 % with the
@@ -92,20 +92,21 @@ def settle_batch(batch: GraspBatch, backend: "SimBackend", protocol: FCProtocol 
     return GraspBatch(*(in_object_frame(x, pos, rot) for x in (pregrasp, grasp, batch.squeeze))), rests
 
 
-def keep_settled(rests: list[Pose], optimised: RealisedSemantics, settled: RealisedSemantics,
-                 fingers: set[str] | frozenset[str], part: str | None, protocol: FCProtocol | None = None
-                 ) -> list[bool]:
-    """Per grasp, whether to store its settled states: the closing left the object within the protocol's limits
-    (``FCProtocol.moved_too_far`` from the reset pose), and the settled grasp realises the intended ``fingers``
-    (all of them in contact) and ``part`` (the affordance vote) wherever the optimised grasp did."""
-    protocol = protocol or FCProtocol()
-    origin = Pose.identity()
+def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, fingers: set[str] | frozenset[str],
+                 part: str | None) -> list[bool]:
+    """Per grasp, whether to store its settled states: the settled grasp still touches the object (a closing
+    that lost it leaves nothing in contact), and it realises the intended ``fingers`` (all of them in contact)
+    and ``part`` (the affordance vote) wherever the optimised grasp did.
+
+    Whether the object moved past the fc limits while settling does not count: the settled grasp is expressed
+    where the object came to rest, and a grasp that turned the object 20 deg while closing onto it may hold it
+    from there on."""
     out = []
-    for i, rest in enumerate(rests):
-        lost = protocol.moved_too_far(origin, rest)
+    for i in range(len(settled.contact_fingers)):
+        touches = bool(settled.contact_fingers[i]) or bool(settled.palm_contact[i])
         kept_fingers = fingers <= set(settled.contact_fingers[i]) or not fingers <= set(optimised.contact_fingers[i])
         kept_part = part is None or settled.affordance_vote[i] == part or optimised.affordance_vote[i] != part
-        out.append(not lost and kept_fingers and kept_part)
+        out.append(touches and kept_fingers and kept_part)
     return out
 
 

@@ -92,16 +92,15 @@ def _sem(fingers: list[list[str]], votes: list[str]):
 
 def test_keep_settled_only_where_nothing_intended_is_lost():
     from omnidex_core.datagen.settle import keep_settled
-    from omnidex_core.sim import Pose
 
-    still, lost = Pose.identity(), Pose(np.array([0.0, 0.06, 0.0]), np.array([1.0, 0.0, 0.0, 0.0]))
-    optimised = _sem([["index", "thumb"], ["index", "thumb"], ["index"], ["index", "thumb"], ["index", "thumb"]],
-                     ["handle", "handle", "handle", "body", "handle"])
-    settled = _sem([["index", "middle", "thumb"], ["thumb"], ["index"], ["index", "thumb"], ["index", "thumb"]],
-                   ["handle", "handle", "body", "handle", "handle"])
-    keep = keep_settled([still, still, still, still, lost], optimised, settled, {"index", "thumb"}, "handle")
+    optimised = _sem([["index", "thumb"], ["index", "thumb"], ["index"], ["index", "thumb"], ["index"]],
+                     ["handle", "handle", "handle", "body", "body"])
+    settled = _sem([["index", "middle", "thumb"], ["thumb"], ["index"], ["index", "thumb"], []],
+                   ["handle", "handle", "body", "handle", ""])
+    keep = keep_settled(optimised, settled, {"index", "thumb"}, "handle")
     # 0: nothing lost (an extra finger is fine); 1: the index finger no longer touches; 2: never had the thumb,
-    # but the part vote moved off the handle; 3: reaches the handle now; 4: the closing lost the object (6 cm)
+    # but the part vote moved off the handle; 3: reaches the handle now; 4: the closing lost the object (nothing
+    # touches it), although the optimised grasp had neither the fingers nor the part
     assert keep == [True, False, False, True, False]
 
 
