@@ -47,7 +47,7 @@ __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTe
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
-           "disturbance_resistance", "designated_links", "vote_margin"]
+           "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links"]
 
 
 class EnergyWeights(BaseModel):
@@ -89,6 +89,11 @@ class EnergyWeights(BaseModel):
     vote_margin: float = Field(4.0, ge=0, description="samples the target part must lead by")
     vote_hold_designated: bool = Field(True, description="the vote term does not push the designated links off "
                                        "the other parts (energies.vote_margin)")
+    vote_hold_palm: bool = Field(True, description="with vote_hold_designated: the palm link, where designated, "
+                                 "is held too (False: the vote may push the palm off the other parts while the "
+                                 "designated finger links stay held; palm types on mug / teapot / drill / bowl, "
+                                 "228 grasps: affordance match 53.1 -> 58.8 %, fc 47.4 -> 45.2 %; "
+                                 "docs/datagen.md)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
                           "touches without overlap and the squeeze closes the gap")
@@ -351,6 +356,18 @@ def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: T
     on = counts[:, part]
     off = counts.masked_fill(torch.arange(n_parts, device=w.device) == part, float("-inf")).amax(-1)
     return torch.relu(off - on + margin)
+
+
+def vote_held_links(hand: "HandModel", designated: Tensor | None, weights: EnergyWeights) -> Tensor | None:
+    """The links the vote term holds (``vote_margin``'s ``designated``): the designated links with
+    ``vote_hold_designated``, less the palm link unless ``vote_hold_palm``; None = none held."""
+    if designated is None or not weights.vote_hold_designated:
+        return None
+    if weights.vote_hold_palm:
+        return designated
+    held = designated.clone()
+    held[hand.meta.link_names.index(hand.meta.palm_link)] = False
+    return held
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:

@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
                        joint_limits, off_part_contact, penetration_hand_into_object, penetration_object_into_hand,
-                       region_point_index, self_penetration, vote_margin, wrench_balance)
+                       region_point_index, self_penetration, vote_held_links, vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -166,7 +166,7 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
             designated = designated_links(hand, init.target_regions)
         terms["vote"] = vote_margin(st, hand, vote_points[0], vote_points[1], _vote_part(geom, init),
                                     len(geom.part_names), w.vote_delta, w.vote_tau, w.vote_margin,
-                                    designated if w.vote_hold_designated else None)
+                                    vote_held_links(hand, designated, w))
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:

@@ -96,3 +96,31 @@ def test_vote_margin_is_zero_once_the_target_part_leads_and_pushes_only_the_free
     assert float(held.detach()) == pytest.approx(float(on_other.detach()))  # same value: the vote itself is unchanged
     held.sum().backward()
     assert pos2.grad is None or float(pos2.grad.norm()) == 0.0
+
+
+def test_vote_may_push_a_designated_palm_off_other_parts_while_the_fingers_stay_held():
+    from omnidex_core.datagen.energies import EnergyWeights, vote_held_links
+
+    leap = hand("leap")
+    palm = leap.meta.link_names.index(leap.meta.palm_link)
+    designated = torch.zeros(len(leap.meta.link_names), dtype=torch.bool)
+    designated[palm] = True
+    designated[leap.meta.link_names.index("fingertip")] = True
+    assert torch.equal(vote_held_links(leap, designated, EnergyWeights()), designated)
+    free_palm = vote_held_links(leap, designated, EnergyWeights(vote_hold_palm=False))
+    assert not free_palm[palm] and int(free_palm.sum()) == 1
+    assert vote_held_links(leap, designated, EnergyWeights(vote_hold_designated=False)) is None
+
+    def palm_grad(held):
+        pos = torch.zeros(1, 3, requires_grad=True)
+        st = leap.forward(pos, torch.eye(3)[None], leap.pose("open")[None], with_surface=False)
+        on_palm = (st.contact_link == palm).nonzero()[0, 0]
+        pts = st.contact_points[:, on_palm].detach()[:, None]  # one object sample of another part on the palm
+        assert float(leap.signed_distance(st, pts).detach().abs().max()) < 0.002
+        v = vote_margin(st, leap, pts, torch.ones(1, 1, dtype=torch.long), part=0, n_parts=2, margin=2.0,
+                        designated=held)
+        v.sum().backward()
+        return 0.0 if pos.grad is None else float(pos.grad.norm())
+
+    assert palm_grad(designated) == 0.0  # held: the palm stays where its target put it
+    assert palm_grad(free_palm) > 1.0  # free: the vote moves the hand, palm first, off the other part
