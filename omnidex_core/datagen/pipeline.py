@@ -187,7 +187,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
     import torch
 
     from ..taxonomy import get_grasp_type
-    from .semantics import realised_semantics
+    from .semantics import intent_realised, realised_semantics
     from .states import derive_states
 
     torch.set_num_threads(1)
@@ -228,6 +228,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
     records = []
     for i in range(grasp.shape[0]):
         fingers = sorted(sem.contact_fingers[i])
+        fingers_match, affordance_match = intent_realised(sem, i, config.active_fingers, config.part)
         records.append(GraspRecord(
             grasp_id=f"{unit.key}/{i}", unit=unit.key, hand=cfg.hand, object=unit.object,
             object_category=asset.category, object_scale=float(asset.scale),
@@ -238,8 +239,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
             contact_links=sorted(sem.contact_links[i]), contact_fingers=fingers, palm_contact=bool(sem.palm_contact[i]),
             part_contact_counts={k: int(v) for k, v in sem.part_counts[i].items()},
             affordance_vote=sem.affordance_vote[i],
-            fingers_match=set(config.active_fingers) <= set(fingers),
-            affordance_match=sem.affordance_vote[i] == config.part,
+            fingers_match=fingers_match, affordance_match=affordance_match,
             energies={k: float(v[i]) for k, v in energies.items()},
             max_penetration_m=float(sem.max_penetration[i]), method=cfg.method, seed=cfg.seed))
     out = UnitResult(key=unit.key, grasps=[r.to_row() for r in records], seconds=timings)

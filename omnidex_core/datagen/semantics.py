@@ -13,7 +13,7 @@ labelled with its closest link within delta; points farther from every link are 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 import torch
@@ -27,7 +27,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
 __all__ = ["DEFAULT_DELTA", "ContactMap", "contact_map", "realised_semantics",
-           "state_from_qpos"]
+           "state_from_qpos", "intent_realised"]
 
 DEFAULT_DELTA = 0.003  # m: an object point within 3 mm of a link is in contact with it
 
@@ -112,3 +112,10 @@ def realised_semantics(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatc
     pen_hand = penetration_hand_into_object(st, asset.sdf(device=hand.device), reduce="max")
     pen_obj = torch.relu(-cm.distance).amax(-1)
     return RealisedSemantics(links, fingers, palms, parts, votes, torch.maximum(pen_hand, pen_obj))
+
+
+def intent_realised(sem: RealisedSemantics, i: int, fingers: Iterable[str], part: str | None
+                    ) -> tuple[bool, bool]:
+    """Whether grasp ``i`` realises the intended fingers (all of them in contact; others may touch too) and the
+    intended part (the affordance vote): the dataset's ``fingers_match`` / ``affordance_match`` flags."""
+    return set(fingers) <= set(sem.contact_fingers[i]), sem.affordance_vote[i] == part

@@ -101,12 +101,13 @@ def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, finge
     Whether the object moved past the fc limits while settling does not count: the settled grasp is expressed
     where the object came to rest, and a grasp that turned the object 20 deg while closing onto it may hold it
     from there on."""
+    from .semantics import intent_realised
+
     out = []
     for i in range(len(settled.contact_fingers)):
         touches = bool(settled.contact_fingers[i]) or bool(settled.palm_contact[i])
-        kept_fingers = fingers <= set(settled.contact_fingers[i]) or not fingers <= set(optimised.contact_fingers[i])
-        kept_part = part is None or settled.affordance_vote[i] == part or optimised.affordance_vote[i] != part
-        out.append(touches and kept_fingers and kept_part)
+        (f_set, p_set), (f_opt, p_opt) = (intent_realised(s, i, fingers, part) for s in (settled, optimised))
+        out.append(touches and (f_set or not f_opt) and (p_set or not p_opt))
     return out
 
 
