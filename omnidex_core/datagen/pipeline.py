@@ -219,7 +219,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
         timings["settle"] = time.perf_counter() - t_settle
         t += timings["settle"]
         sem_settled = realised_semantics(hand, asset, settled)
-        keep = keep_settled(sem, sem_settled, set(config.active_fingers), config.part)
+        keep = keep_settled(sem, sem_settled, config.active_fingers, config.part)
         batch, sem = select_grasps(keep, (settled, sem_settled), (batch, sem))
     timings["semantics"] = time.perf_counter() - t
     energies = {k: v.detach().cpu().numpy() for k, v in res.energies.items()}

@@ -25,13 +25,14 @@ simulator's contact dynamics (the one named by ``GenerateConfig.sim``), which is
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 import torch
 
 from ..sim import GraspStates, HandPose, Pose
 from ..sim.protocols import FCProtocol
+from .semantics import intent_realised
 from .states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from .types import GraspBatch, RealisedSemantics
 
@@ -92,7 +93,7 @@ def settle_batch(batch: GraspBatch, backend: "SimBackend", protocol: FCProtocol 
     return GraspBatch(*(in_object_frame(x, pos, rot) for x in (pregrasp, grasp, batch.squeeze))), rests
 
 
-def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, fingers: set[str] | frozenset[str],
+def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, fingers: Iterable[str],
                  part: str | None) -> list[bool]:
     """Per grasp, whether to store its settled states: the settled grasp still touches the object (a closing
     that lost it leaves nothing in contact), and it realises the intended ``fingers`` (all of them in contact)
@@ -101,8 +102,6 @@ def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, finge
     Whether the object moved past the fc limits while settling does not count: the settled grasp is expressed
     where the object came to rest, and a grasp that turned the object 20 deg while closing onto it may hold it
     from there on."""
-    from .semantics import intent_realised
-
     out = []
     for i in range(len(settled.contact_fingers)):
         touches = bool(settled.contact_fingers[i]) or bool(settled.palm_contact[i])

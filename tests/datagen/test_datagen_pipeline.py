@@ -211,6 +211,10 @@ def test_settled_run_stores_semantics_of_the_stored_states(tmp_path):
     run = run_generate(out, _cfg(types=[12], settle=True))
     grasps = DatasetStore.open(out).read(GRASPS_TABLE).to_pylist()
     assert run.grasps == len(grasps) == 2 and run.seconds.get("settle", 0) > 0
+    run_generate(tmp_path / "plain", _cfg(types=[12]))
+    plain = {g["grasp_id"]: g for g in DatasetStore.open(tmp_path / "plain").read(GRASPS_TABLE).to_pylist()}
+    settled = [g for g in grasps if not np.allclose(g["grasp_qpos"], plain[g["grasp_id"]]["grasp_qpos"])]
+    assert settled, "no grasp of the run was stored settled"
     hand = registry().create("hands", "leap")
     asset = registry().create("objects", "builtin").load(OBJECT)
     qpos = torch.tensor([g["grasp_qpos"] for g in grasps], dtype=hand.dtype)
