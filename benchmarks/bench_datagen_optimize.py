@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "datagen"
 
 from optim_scenes import make_leap, pinch_init  # noqa: E402
 
-from omnidex_core.cli.datagen_cmd import optim_settings, parse_optim, parse_weights  # noqa: E402
+from omnidex_core.cli.datagen_cmd import optim_from_text  # noqa: E402
 from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import derive_states  # noqa: E402
@@ -44,8 +44,7 @@ def main() -> None:
     asset = registry().create("objects", "builtin").load(a.object)
     c = asset.center_mass
     init = pinch_init(hand, asset, [c[0], c[1], c[2]], [0, 1, 0], [0, 0, -1], batch=a.batch, noise=0.005)
-    split = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
-    cfg = OptimConfig(**optim_settings(a.steps, parse_weights(split(a.weights)), parse_optim(split(a.optim))))
+    cfg = OptimConfig(**optim_from_text(a.steps, a.weights, a.optim))
     geom = object_geometry(asset, cfg.n_object_points)
     optimise(hand, asset, init, OptimConfig(steps=2), geom)  # warm-up
     if a.profile:

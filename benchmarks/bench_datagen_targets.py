@@ -30,7 +30,7 @@ def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import optim_settings, parse_optim, parse_weights, resolve_objects, resolve_types
+    from omnidex_core.cli.datagen_cmd import optim_from_text, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
 
@@ -54,8 +54,7 @@ def main() -> None:
                     "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
     out = args.out or f"runs/targets-{args.hand}"
-    split = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
-    optim = optim_settings(None, parse_weights(split(args.weights)), parse_optim(split(args.optim)))
+    optim = optim_from_text(None, args.weights, args.optim)
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=not args.random_parts, settle=args.settle)

@@ -84,6 +84,13 @@ def parse_optim(items: list[str] | None) -> dict[str, float | int]:
                          "optimiser setting")
 
 
+def optim_from_text(steps: int | None, weights: str, settings: str) -> dict:
+    """``optim_settings`` from comma-separated ``NAME=VALUE`` lists (the benchmarks' ``--weights`` / ``--optim``
+    form), e.g. ``optim_from_text(None, "vote=0,resist=10", "vote_start=0.5")``."""
+    items = lambda text: [kv for kv in text.split(",") if kv.strip()]  # noqa: E731
+    return optim_settings(steps, parse_weights(items(weights)), parse_optim(items(settings)))
+
+
 def resolve_types(spec: str, hand_name: str) -> list[int]:
     """Feix ids for ``spec`` ("all" = every type the hand can do); an explicitly named infeasible type is an error."""
     from ..taxonomy import assess_types, hand_finger_names, load_taxonomy

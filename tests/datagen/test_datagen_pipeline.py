@@ -221,3 +221,13 @@ def test_settled_run_stores_semantics_of_the_stored_states(tmp_path):
     sem = realised_semantics(hand, asset, qpos)
     assert [sorted(f) for f in sem.contact_fingers] == [g["contact_fingers"] for g in grasps]
     assert sem.affordance_vote == [g["affordance_vote"] for g in grasps]
+
+
+def test_benchmarks_comma_lists_give_the_clis_optimiser_settings():
+    from omnidex_core.cli.datagen_cmd import GenerateError, optim_from_text
+
+    assert optim_from_text(None, "vote=0, resist=10", "vote_start=0.5") == \
+        {"vote_start": 0.5, "weights": {"vote": 0.0, "resist": 10.0}}
+    assert optim_from_text(5, "", "") == {"steps": 5}
+    with pytest.raises(GenerateError, match="--optim"):
+        optim_from_text(None, "", "vote_start=2")
