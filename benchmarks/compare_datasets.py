@@ -1,0 +1,59 @@
+"""Paired comparison of two datasets generated from the same job (same objects, types, seeds), by grasp id.
+
+    python benchmarks/compare_datasets.py runs/s5-b8-default runs/s6-b8-settle-keep2 [--sim mujoco] [--protocol fc]
+
+Prints, over the grasp ids both datasets hold: each one's success rate, how many grasps the second gains and
+loses against the first, the same for the affordance match of all grasps, how many stored grasp states differ
+(e.g. the ones a physics settle changed), and the realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained, M lost"
+figures come from.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from omnidex_core.dataset import GRASPS_TABLE, DatasetStore, validation_table
+
+
+def _load(path: str, sim: str, protocol: str) -> dict[str, dict]:
+    store = DatasetStore.open(path)
+    grasps = {g["grasp_id"]: g for g in store.read(GRASPS_TABLE).to_pylist()}
+    val = store.read(validation_table(sim, protocol)).to_pydict()
+    for gid, ok in zip(val["grasp_id"], val["success"]):
+        if gid in grasps:
+            grasps[gid]["success"] = bool(ok)
+    return {k: g for k, g in grasps.items() if "success" in g}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("first")
+    ap.add_argument("second")
+    ap.add_argument("--sim", default="mujoco")
+    ap.add_argument("--protocol", default="fc")
+    a = ap.parse_args()
+    A, B = _load(a.first, a.sim, a.protocol), _load(a.second, a.sim, a.protocol)
+    ids = sorted(set(A) & set(B))
+    if not ids:
+        raise SystemExit("the datasets share no validated grasp id")
+    sa = np.array([A[i]["success"] for i in ids])
+    sb = np.array([B[i]["success"] for i in ids])
+    changed = sum(not np.allclose(A[i]["grasp_qpos"], B[i]["grasp_qpos"]) for i in ids)
+    print(f"{len(ids)} shared grasps ({len(A)} / {len(B)} validated); stored grasp states differ for {changed}")
+    print(f"success: {sa.mean():.1%} -> {sb.mean():.1%}  ({int((~sa & sb).sum())} gained, {int((sa & ~sb).sum())} lost)")
+    fa = np.array([bool(A[i]["affordance_match"]) for i in ids])
+    fb = np.array([bool(B[i]["affordance_match"]) for i in ids])
+    print(f"affordance match (all grasps): {fa.mean():.1%} -> {fb.mean():.1%}  ({int((~fa & fb).sum())} gained, "
+          f"{int((fa & ~fb).sum())} lost)")
+    for name, d, s in (("first", A, sa), ("second", B, sb)):
+        kept = [d[i] for i, ok in zip(ids, s) if ok]
+        if kept:
+            fm = np.mean([bool(g["fingers_match"]) for g in kept])
+            am = np.mean([bool(g["affordance_match"]) for g in kept])
+            print(f"{name}: kept {len(kept)}, realised fingers {fm:.1%}, affordance {am:.1%}")
+
+
+if __name__ == "__main__":
+    main()
