@@ -25,6 +25,7 @@ simulator's contact dynamics (the one named by ``GenerateConfig.sim``), which is
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
@@ -113,14 +114,15 @@ def keep_settled(optimised: RealisedSemantics, settled: RealisedSemantics, finge
 def select_grasps(keep: list[bool], settled: tuple[GraspBatch, RealisedSemantics],
                   optimised: tuple[GraspBatch, RealisedSemantics]) -> tuple[GraspBatch, RealisedSemantics]:
     """Per grasp the settled states and semantics where ``keep``, else the optimised ones."""
+    km = torch.tensor(keep, dtype=torch.bool)
+
+    def pick(cls, a_obj, b_obj):  # every per-grasp field of a dataclass, tensors (B, ...) and lists alike
+        out = {}
+        for f in dataclasses.fields(cls):
+            a, b = getattr(a_obj, f.name), getattr(b_obj, f.name)
+            out[f.name] = (torch.where(km.to(a.device).reshape(-1, *[1] * (a.dim() - 1)), a, b)
+                           if isinstance(a, torch.Tensor) else [x if k else y for k, x, y in zip(keep, a, b)])
+        return cls(**out)
+
     (sb, ss), (ob, os_) = settled, optimised
-    m = torch.tensor(keep, dtype=torch.bool, device=sb.grasp.device)[:, None]
-    batch = GraspBatch(*(torch.where(m, a, b) for a, b in ((sb.pregrasp, ob.pregrasp), (sb.grasp, ob.grasp),
-                                                           (sb.squeeze, ob.squeeze))))
-    pick = lambda a, b: [x if k else y for k, x, y in zip(keep, a, b)]  # noqa: E731
-    km = torch.tensor(keep, dtype=torch.bool, device=ss.max_penetration.device)
-    sem = RealisedSemantics(pick(ss.contact_links, os_.contact_links), pick(ss.contact_fingers, os_.contact_fingers),
-                            pick(ss.palm_contact, os_.palm_contact), pick(ss.part_counts, os_.part_counts),
-                            pick(ss.affordance_vote, os_.affordance_vote),
-                            torch.where(km, ss.max_penetration, os_.max_penetration))
-    return batch, sem
+    return pick(GraspBatch, sb, ob), pick(RealisedSemantics, ss, os_)
