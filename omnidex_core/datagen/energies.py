@@ -47,7 +47,7 @@ __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTe
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
-           "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links"]
+           "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links", "palm_touch"]
 
 
 class EnergyWeights(BaseModel):
@@ -94,6 +94,11 @@ class EnergyWeights(BaseModel):
                                  "designated finger links stay held; palm types on mug / teapot / drill / bowl, "
                                  "228 grasps: affordance match 53.1 -> 58.8 %, fc 47.4 -> 45.2 %; "
                                  "docs/datagen.md)")
+    palm: float = Field(1000.0, ge=0, description="palm types only: relu(distance from the palm link's collision "
+                        "geometry to the nearest object sample - margin) (m), so the palm touches the object "
+                        "somewhere even where the palm region cannot reach its target (energies.palm_touch; "
+                        "session 7: palm types realising palm contact DLR-HIT II 59 -> 84 %, LEAP 79 -> 97 %, "
+                        "DLR-HIT II KL(type) 0.061 -> 0.020, fc unchanged; docs/datagen.md)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
                           "touches without overlap and the squeeze closes the gap")
@@ -368,6 +373,25 @@ def vote_held_links(hand: "HandModel", designated: Tensor | None, weights: Energ
     held = designated.clone()
     held[hand.meta.link_names.index(hand.meta.palm_link)] = False
     return held
+
+
+def palm_touch(state: "HandState", hand: "HandModel", points: Tensor, margin: float = 0.0, k: int | None = 64
+               ) -> Tensor:
+    """How far the palm is from touching: relu(min over ``points`` (B, N, 3) of the signed distance to the palm
+    link's collision geometry - ``margin``) -> (B,) metres. The realised semantics count palm contact when any
+    object sample lies within delta of the palm link, wherever on the link; the designated palm region is one
+    face of it, which a protruding thumb base can hold off a large object (DLR-HIT II). ``k``: only the k points
+    nearest the palm link's self-collision spheres are measured exactly (None = all)."""
+    palm = hand.meta.link_names.index(hand.meta.palm_link)
+    spheres = state.sphere_link == palm
+    if k is not None and k < points.shape[1] and bool(spheres.any()):
+        with torch.no_grad():
+            proxy = (torch.cdist(points, state.sphere_centers[:, spheres].detach())
+                     - state.sphere_radii[spheres]).amin(-1)
+            idx = proxy.topk(k, dim=-1, largest=False).indices
+        points = points.gather(1, idx[..., None].expand(-1, -1, 3))
+    d = hand.links_signed_distance(state, points, (hand.meta.palm_link,))
+    return torch.relu(d.amin(-1) - margin)
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:

@@ -29,8 +29,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
-                       joint_limits, off_part_contact, penetration_hand_into_object, penetration_object_into_hand,
-                       region_point_index, self_penetration, vote_held_links, vote_margin, wrench_balance)
+                       joint_limits, off_part_contact, palm_touch, penetration_hand_into_object,
+                       penetration_object_into_hand, region_point_index, self_penetration, vote_held_links,
+                       vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -167,6 +168,9 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         terms["vote"] = vote_margin(st, hand, vote_points[0], vote_points[1], _vote_part(geom, init),
                                     len(geom.part_names), w.vote_delta, w.vote_tau, w.vote_margin,
                                     vote_held_links(hand, designated, w))
+    if w.palm and init.config.palm_contact and len(geom.points):
+        pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
+        terms["palm"] = palm_touch(st, hand, pts, w.margin)
     if w.spen:
         terms["spen"] = self_penetration(st, hand)
     if w.joints:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 import torch
@@ -282,6 +282,7 @@ class HandModel:
         }
         self._n_surface = len(lg["surface_link"])
         self._n_contact = len(cm)
+        self._subset_cache: dict = {}  # per link subset: its primitives' / hulls' rows (device tensors)
         self._frame_idx = self._frame_idx.to(self.device)
         return self
 
@@ -444,16 +445,26 @@ class HandModel:
         R, t = T[:, :3, :3], T[:, :3, 3]
         return (R @ self._t_palm_center + t, R @ self._t_palm_normal, R @ self._t_palm_approach)
 
-    def _geom_distances(self, state: HandState, points: torch.Tensor) -> list[tuple[torch.Tensor, torch.Tensor]]:
-        """[(distance (B, N, G), link index (G,))] for the primitives and for the convex hulls."""
+    def _geom_distances(self, state: HandState, points: torch.Tensor, links: tuple[int, ...] | None = None
+                        ) -> list[tuple[torch.Tensor, torch.Tensor]]:
+        """[(distance (B, N, G), link index (G,))] for the primitives and for the convex hulls (of ``links``
+        only, when given: link indices into ``meta.link_names``)."""
         out = []
-        if len(self._t_prim_kind):
-            Tinv = self._t_prim_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link])
-            out.append((signed_distance_torch(points, Tinv, self._t_prim_kind, self._t_prim_params),
-                        self._t_prim_link))
-        if len(self._t_hull_link):
-            Tinv = self._t_hull_Tinv[None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link])
-            out.append((hull_distance_torch(points, Tinv, self._t_hull_planes), self._t_hull_link))
+        prim = hull = slice(None)
+        if links is not None:
+            key = ("geom_subset", links)
+            if key not in self._subset_cache:
+                want = torch.tensor(links, dtype=torch.long, device=self.device)
+                self._subset_cache[key] = (torch.isin(self._t_prim_link, want).nonzero()[:, 0],
+                                           torch.isin(self._t_hull_link, want).nonzero()[:, 0])
+            prim, hull = self._subset_cache[key]
+        if len(self._t_prim_kind[prim]):
+            Tinv = self._t_prim_Tinv[prim][None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link[prim]])
+            out.append((signed_distance_torch(points, Tinv, self._t_prim_kind[prim], self._t_prim_params[prim]),
+                        self._t_prim_link[prim]))
+        if len(self._t_hull_link[hull]):
+            Tinv = self._t_hull_Tinv[hull][None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link[hull]])
+            out.append((hull_distance_torch(points, Tinv, self._t_hull_planes[hull]), self._t_hull_link[hull]))
         return out
 
     def signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
@@ -463,6 +474,15 @@ class HandModel:
         of the distance outside, near the hull's edges)."""
         best = points.new_full(points.shape[:2], float("inf"))
         for d, _ in self._geom_distances(state, points):
+            best = torch.minimum(best, d.amin(-1))
+        return best
+
+    def links_signed_distance(self, state: HandState, points: torch.Tensor, links: Sequence[str]) -> torch.Tensor:
+        """Signed distance (B, N) of world points (B, N, 3) to the collision geometry of the named ``links`` only
+        (inf where none of them has any); evaluates just those links' shapes."""
+        idx = tuple(sorted({self.meta.link_names.index(n) for n in links}))
+        best = points.new_full(points.shape[:2], float("inf"))
+        for d, _ in self._geom_distances(state, points, idx):
             best = torch.minimum(best, d.amin(-1))
         return best
 

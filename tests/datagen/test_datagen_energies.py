@@ -9,7 +9,7 @@ import torch
 from optim_scenes import palm_at, pinch_init
 
 from omnidex_core.datagen.energies import (EnergyWeights, contact_alignment, dexgraspnet_energy, joint_limits,
-                                           penetration_hand_into_object, penetration_object_into_hand,
+                                           palm_touch, penetration_hand_into_object, penetration_object_into_hand,
                                            region_point_index, self_penetration, weighted_sum)
 from omnidex_core.datagen.optimize import grasp_energies, object_geometry
 
@@ -87,3 +87,42 @@ def test_zero_weight_switches_a_term_off(leap, box, geom):
     w = EnergyWeights(pen_obj=0.0, dfc=0.0)
     terms = grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, w)
     assert "pen_obj" not in terms and "dfc" not in terms and "pen" in terms
+
+
+def test_link_subset_distance_is_that_of_the_links_alone(leap, geom):
+    st = palm_at(leap, [0.0, 0.0, 0.04])
+    pts = geom.points[None]
+    per_link = leap.link_signed_distance(st, pts)
+    palm = leap.meta.link_names.index(leap.meta.palm_link)
+    assert torch.allclose(leap.links_signed_distance(st, pts, [leap.meta.palm_link]), per_link[..., palm])
+    assert torch.allclose(leap.links_signed_distance(st, pts, leap.meta.link_names), leap.signed_distance(st, pts))
+
+
+def test_palm_touch_measures_the_gap_between_palm_link_and_object(leap, geom):
+    pts = geom.points[None]
+    far = palm_at(leap, [0.0, 0.0, 0.5])
+    gap = leap.links_signed_distance(far, pts, [leap.meta.palm_link]).amin().item()
+    assert gap > 0.3
+    assert palm_touch(far, leap, pts, margin=0.001).item() == pytest.approx(gap - 0.001)
+    assert palm_touch(palm_at(leap, [0.0, 0.0, 0.0]), leap, pts).item() == 0.0  # palm inside the box
+    # its gradient moves the palm towards the object
+    q = leap.pose("open")[None]
+    centre = leap.palm_frame(leap.forward(None, None, q))[0]
+    pos = (-centre + torch.tensor([[0.0, 0.0, 0.1]])).requires_grad_(True)
+    e = palm_touch(leap.forward(pos, None, q), leap, pts)
+    e.sum().backward()
+    with torch.no_grad():
+        closer = palm_touch(leap.forward(pos - 0.01 * pos.grad / pos.grad.norm(), None, q), leap, pts)
+    assert closer.item() < e.item() - 0.005
+
+
+def test_palm_term_applies_to_palm_types_only(leap, box, geom):
+    import dataclasses
+
+    init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=2)
+    w = EnergyWeights(palm=100.0)
+    assert "palm" not in grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, w)
+    init.config = dataclasses.replace(init.config, palm_contact=True)
+    terms = grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, w)
+    assert terms["palm"].shape == (2,) and (terms["palm"] >= 0).all()
+    assert "palm" not in grasp_energies(leap, geom, init.wrist_pos, init.wrist_rot, init.q, init, EnergyWeights(palm=0))
