@@ -97,8 +97,9 @@ class EnergyWeights(BaseModel):
     palm: float = Field(1000.0, ge=0, description="palm types only: relu(distance from the palm link's collision "
                         "geometry to the nearest object sample - margin) (m), so the palm touches the object "
                         "somewhere even where the palm region cannot reach its target (energies.palm_touch; "
-                        "session 7: palm types realising palm contact DLR-HIT II 59 -> 84 %, LEAP 79 -> 97 %, "
-                        "DLR-HIT II KL(type) 0.061 -> 0.020, fc unchanged; docs/datagen.md)")
+                        "session 7: palm types realising palm contact DLR-HIT II 59 -> 94 %, LEAP 79 -> 96 %, "
+                        "DLR-HIT II KL(type) 0.061 -> 0.034 (weight 300: 70 %, 0.041), fc unchanged; "
+                        "docs/datagen.md)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
                           "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
                           "touches without overlap and the squeeze closes the gap")
@@ -390,8 +391,9 @@ def palm_touch(state: "HandState", hand: "HandModel", points: Tensor, margin: fl
                      - state.sphere_radii[spheres]).amin(-1)
             idx = proxy.topk(k, dim=-1, largest=False).indices
         points = points.gather(1, idx[..., None].expand(-1, -1, 3))
-    d = hand.links_signed_distance(state, points, (hand.meta.palm_link,))
-    return torch.relu(d.amin(-1) - margin)
+    d = hand.links_signed_distance(state, points, (hand.meta.palm_link,)).amin(-1)
+    # a palm link without collision geometry is infinitely far: no term (not an infinite loss)
+    return torch.where(torch.isfinite(d), torch.relu(d - margin), torch.zeros_like(d))
 
 
 def self_penetration(state: "HandState", hand: "HandModel") -> Tensor:
