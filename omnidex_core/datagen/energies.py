@@ -47,7 +47,8 @@ __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTe
            "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
            "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
-           "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links", "palm_touch"]
+           "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links", "palm_touch",
+           "nearest_by_spheres"]
 
 
 class EnergyWeights(BaseModel):
@@ -287,6 +288,21 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
 
 
+@torch.no_grad()
+def nearest_by_spheres(state: "HandState", points: Tensor, k: int, spheres: Tensor | None = None,
+                       candidates: Tensor | None = None) -> Tensor:
+    """(B, k) indices of the object samples ``points`` (B, N, 3) nearest the hand's self-collision spheres (their
+    distance to a sphere's surface: a cheap proxy of the distance to the hand); ``spheres`` (S,) bool: only
+    those spheres; ``candidates`` (B, N) bool: only those samples (the others rank last)."""
+    centers, radii = state.sphere_centers.detach(), state.sphere_radii
+    if spheres is not None:
+        centers, radii = centers[:, spheres], radii[spheres]
+    proxy = (torch.cdist(points, centers) - radii).amin(-1)
+    if candidates is not None:
+        proxy = torch.where(candidates, proxy, torch.full_like(proxy, float("inf")))
+    return proxy.topk(min(k, points.shape[1]), dim=-1, largest=False).indices
+
+
 def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_points: Tensor, *,
                                  reduce: str = "sum", k: int | None = None, margin: float = 0.0) -> Tensor:
     """Object surface points (N, 3) or (B, N, 3) inside the hand's collision geometry: sum (or max) of
@@ -298,9 +314,7 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
     B = state.q.shape[0]
     pts = object_points if object_points.dim() == 3 else object_points[None].expand(B, -1, -1)
     if k is not None and k < pts.shape[1]:
-        with torch.no_grad():
-            proxy = (torch.cdist(pts, state.sphere_centers.detach()) - state.sphere_radii).amin(-1)
-            idx = proxy.topk(k, dim=-1, largest=False).indices
+        idx = nearest_by_spheres(state, pts, k)
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(margin - hand.signed_distance(state, pts))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
@@ -323,10 +337,7 @@ def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tenso
     whose distance does not count (the designated ones, which go where their targets are)."""
     pts, msk = object_points, off_mask
     if k is not None and k < pts.shape[1]:
-        with torch.no_grad():
-            proxy = (torch.cdist(pts, state.sphere_centers.detach()) - state.sphere_radii).amin(-1)
-            proxy = torch.where(msk, proxy, torch.full_like(proxy, float("inf")))
-            idx = proxy.topk(k, dim=-1, largest=False).indices
+        idx = nearest_by_spheres(state, pts, k, candidates=msk)
         pts, msk = pts.gather(1, idx[..., None].expand(-1, -1, 3)), msk.gather(1, idx)
     if exclude_links is None or not bool(exclude_links.any()):
         dist = hand.signed_distance(state, pts)
@@ -383,15 +394,11 @@ def palm_touch(state: "HandState", hand: "HandModel", points: Tensor, margin: fl
     object sample lies within delta of the palm link, wherever on the link; the designated palm region is one
     face of it, which a protruding thumb base can hold off a large object (DLR-HIT II). ``k``: only the k points
     nearest the palm link's self-collision spheres are measured exactly (None = all)."""
-    palm = hand.meta.link_names.index(hand.meta.palm_link)
-    spheres = state.sphere_link == palm
+    spheres = state.sphere_link == hand.meta.link_names.index(hand.meta.palm_link)
     if k is not None and k < points.shape[1] and bool(spheres.any()):
-        with torch.no_grad():
-            proxy = (torch.cdist(points, state.sphere_centers[:, spheres].detach())
-                     - state.sphere_radii[spheres]).amin(-1)
-            idx = proxy.topk(k, dim=-1, largest=False).indices
+        idx = nearest_by_spheres(state, points, k, spheres=spheres)
         points = points.gather(1, idx[..., None].expand(-1, -1, 3))
-    d = hand.links_signed_distance(state, points, (hand.meta.palm_link,)).amin(-1)
+    d = hand.signed_distance(state, points, links=(hand.meta.palm_link,)).amin(-1)
     # a palm link without collision geometry is infinitely far: no term (not an infinite loss)
     return torch.where(torch.isfinite(d), torch.relu(d - margin), torch.zeros_like(d))
 

@@ -29,9 +29,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
-                       joint_limits, off_part_contact, palm_touch, penetration_hand_into_object,
-                       penetration_object_into_hand, region_point_index, self_penetration, vote_held_links,
-                       vote_margin, wrench_balance)
+                       joint_limits, nearest_by_spheres, off_part_contact, palm_touch,
+                       penetration_hand_into_object, penetration_object_into_hand, region_point_index,
+                       self_penetration, vote_held_links, vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -269,11 +269,10 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     vote = None
 
     @torch.no_grad()
-    def nearest_by_spheres(points: torch.Tensor, k: int) -> torch.Tensor:
+    def nearest_to_hand(points: torch.Tensor, k: int) -> torch.Tensor:
         """(B, k) indices of the samples ``points`` (N, 3) nearest each hand's self-collision spheres."""
         st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
-        proxy = (torch.cdist(points[None].expand(B, -1, -1), st.sphere_centers) - st.sphere_radii).amin(-1)
-        return proxy.topk(min(k, points.shape[0]), dim=-1, largest=False).indices
+        return nearest_by_spheres(st, points[None].expand(B, -1, -1), k)
 
     for step in range(cfg.steps):
         frac = step / max(1, cfg.steps - 1)
@@ -282,11 +281,11 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
             g["lr"] = lr * scale
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
         if use_local and step % cfg.pen_obj_local_refresh == 0:
-            idx = nearest_by_spheres(geom.points, cfg.pen_obj_local)
+            idx = nearest_to_hand(geom.points, cfg.pen_obj_local)
             local, local_off = geom.points[idx], (off_all[idx] if off_all is not None else None)
         voting = use_vote and step >= vote_from
         if voting and (vote is None or step % cfg.pen_obj_local_refresh == 0):
-            idx = nearest_by_spheres(vote_all[0], cfg.vote_local)
+            idx = nearest_to_hand(vote_all[0], cfg.vote_local)
             vote = (vote_all[0][idx], vote_all[1][idx])
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),

@@ -452,12 +452,11 @@ class HandModel:
         out = []
         prim = hull = slice(None)
         if links is not None:
-            key = ("geom_subset", links)
-            if key not in self._subset_cache:
+            if links not in self._subset_cache:
                 want = torch.tensor(links, dtype=torch.long, device=self.device)
-                self._subset_cache[key] = (torch.isin(self._t_prim_link, want).nonzero()[:, 0],
-                                           torch.isin(self._t_hull_link, want).nonzero()[:, 0])
-            prim, hull = self._subset_cache[key]
+                self._subset_cache[links] = (torch.isin(self._t_prim_link, want).nonzero()[:, 0],
+                                             torch.isin(self._t_hull_link, want).nonzero()[:, 0])
+            prim, hull = self._subset_cache[links]
         if len(self._t_prim_kind[prim]):
             Tinv = self._t_prim_Tinv[prim][None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link[prim]])
             out.append((signed_distance_torch(points, Tinv, self._t_prim_kind[prim], self._t_prim_params[prim]),
@@ -467,20 +466,14 @@ class HandModel:
             out.append((hull_distance_torch(points, Tinv, self._t_hull_planes[hull]), self._t_hull_link[hull]))
         return out
 
-    def signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
-        """Signed distance (B, N) of world points (B, N, 3) to the hand's collision geometry, negative inside.
+    def signed_distance(self, state: HandState, points: torch.Tensor, links: Sequence[str] | None = None
+                        ) -> torch.Tensor:
+        """Signed distance (B, N) of world points (B, N, 3) to the hand's collision geometry, negative inside
+        (``links``: to the named links' geometry only, evaluating just their shapes; inf where they have none).
 
         Boxes, cylinders and spheres are exact; a collision mesh is its convex hull (exact inside, a lower bound
         of the distance outside, near the hull's edges)."""
-        best = points.new_full(points.shape[:2], float("inf"))
-        for d, _ in self._geom_distances(state, points):
-            best = torch.minimum(best, d.amin(-1))
-        return best
-
-    def links_signed_distance(self, state: HandState, points: torch.Tensor, links: Sequence[str]) -> torch.Tensor:
-        """Signed distance (B, N) of world points (B, N, 3) to the collision geometry of the named ``links`` only
-        (inf where none of them has any); evaluates just those links' shapes."""
-        idx = tuple(sorted({self.meta.link_names.index(n) for n in links}))
+        idx = None if links is None else tuple(sorted({self.meta.link_names.index(n) for n in links}))
         best = points.new_full(points.shape[:2], float("inf"))
         for d, _ in self._geom_distances(state, points, idx):
             best = torch.minimum(best, d.amin(-1))

@@ -94,14 +94,14 @@ def test_link_subset_distance_is_that_of_the_links_alone(leap, geom):
     pts = geom.points[None]
     per_link = leap.link_signed_distance(st, pts)
     palm = leap.meta.link_names.index(leap.meta.palm_link)
-    assert torch.allclose(leap.links_signed_distance(st, pts, [leap.meta.palm_link]), per_link[..., palm])
-    assert torch.allclose(leap.links_signed_distance(st, pts, leap.meta.link_names), leap.signed_distance(st, pts))
+    assert torch.allclose(leap.signed_distance(st, pts, links=[leap.meta.palm_link]), per_link[..., palm])
+    assert torch.allclose(leap.signed_distance(st, pts, links=leap.meta.link_names), leap.signed_distance(st, pts))
 
 
 def test_palm_touch_measures_the_gap_between_palm_link_and_object(leap, geom):
     pts = geom.points[None]
     far = palm_at(leap, [0.0, 0.0, 0.5])
-    gap = leap.links_signed_distance(far, pts, [leap.meta.palm_link]).amin().item()
+    gap = leap.signed_distance(far, pts, links=[leap.meta.palm_link]).amin().item()
     assert gap > 0.3
     assert palm_touch(far, leap, pts, margin=0.001).item() == pytest.approx(gap - 0.001)
     assert palm_touch(palm_at(leap, [0.0, 0.0, 0.0]), leap, pts).item() == 0.0  # palm inside the box
