@@ -4,8 +4,9 @@
 
 Prints, over the grasp ids both datasets hold: each one's success rate, how many grasps the second gains and
 loses against the first, the same for the affordance match of all grasps, how many stored grasp states differ
-(e.g. the ones a physics settle changed), and the realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained, M lost"
-figures come from.
+(e.g. the ones a physics settle changed), the palm-opposition types' palm contact, realised fingers and success,
+and the realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained,
+M lost" figures come from.
 """
 
 from __future__ import annotations
@@ -47,6 +48,12 @@ def main() -> None:
     fb = np.array([bool(B[i]["affordance_match"]) for i in ids])
     print(f"affordance match (all grasps): {fa.mean():.1%} -> {fb.mean():.1%}  ({int((~fa & fb).sum())} gained, "
           f"{int((fa & ~fb).sum())} lost)")
+    palm = [i for i in ids if A[i].get("opposition") == "palm"]
+    if palm:  # the palm types: what the palm term (EnergyWeights.palm) acts on
+        rate = lambda d, key: np.mean([bool(d[i][key]) for i in palm])  # noqa: E731
+        print(f"palm types ({len(palm)} grasps): palm contact {rate(A, 'palm_contact'):.1%} -> "
+              f"{rate(B, 'palm_contact'):.1%}, realised fingers {rate(A, 'fingers_match'):.1%} -> "
+              f"{rate(B, 'fingers_match'):.1%}, success {rate(A, 'success'):.1%} -> {rate(B, 'success'):.1%}")
     for name, d, s in (("first", A, sa), ("second", B, sb)):
         kept = [d[i] for i, ok in zip(ids, s) if ok]
         if kept:
