@@ -280,11 +280,11 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
             inside = box == 0
             d_all = box + 1.0
             if inside.any():
-                d_all[inside] = sdf(flat[inside], exact_outside=False).distance
+                d_all[inside] = sdf.distance(flat[inside], exact_outside=False)
             d_all = d_all.view(pts.shape[:2])
         idx = d_all.topk(k, dim=-1, largest=False).indices
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
-    depth = torch.relu(margin - sdf(pts, exact_outside=False).distance)
+    depth = torch.relu(margin - sdf.distance(pts, exact_outside=False))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
 
 

@@ -238,39 +238,44 @@ def primitive_table(geoms_per_link: list[tuple[Geom, ...]]):
             np.asarray(params, dtype=float).reshape(-1, 3))
 
 
+def _primitive_distance(kind: int, q, params):
+    """Signed distance (B, N, G) of points q (B, N, G, 3) in each primitive's frame, all of one ``kind``."""
+    import torch
+
+    eps = 1e-12
+    if kind == 0:  # box
+        d = q.abs() - params
+        return d.clamp(min=0).square().sum(-1).add(eps).sqrt() + d.amax(-1).clamp(max=0)
+    if kind == 1:  # sphere
+        return q.square().sum(-1).add(eps).sqrt() - params[:, 0]
+    # cylinder along z
+    dc = torch.stack([q[..., :2].square().sum(-1).add(eps).sqrt() - params[:, 0], q[..., 2].abs() - params[:, 1]], -1)
+    return dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + dc.amax(-1).clamp(max=0)
+
+
 def signed_distance_torch(points, T_world_geom_inv, kind, params):
     """Signed distance of world points (B, N, 3) to each primitive; returns (B, N, G). Negative inside.
 
     ``T_world_geom_inv`` (B, G, 4, 4) maps world to primitive frame; ``kind`` (G,) 0 box, 1 sphere, 2 cylinder;
-    ``params`` (G, 3) box half extents / sphere radius / cylinder (radius, half length). Each shape's formula runs
-    only on the primitives of that kind, and the frame change is one batched matmul (the hot path of the
-    optimiser's object-into-hand penetration).
+    ``params`` (G, 3) box half extents / sphere radius / cylinder (radius, half length). The frame change is one
+    batched matmul (translation included); the most common kind's formula runs on every column at once and the
+    other kinds' columns are replaced with theirs (a dozen kernels per call whatever the order of the primitives:
+    this is the hot path of the optimiser's object-into-hand penetration, and its cost is mostly per kernel).
     """
     import torch
 
     B, G = T_world_geom_inv.shape[:2]
+    if not G:
+        return points.new_zeros((B, points.shape[1], 0))
     A = T_world_geom_inv[..., :3, :3].permute(0, 3, 1, 2).reshape(B, 3, G * 3)  # p @ A = (R_g p) for every g
-    q = (points @ A).view(B, points.shape[1], G, 3) + T_world_geom_inv[:, None, :, :3, 3]
-    eps = 1e-12
-    parts, order = [], []
-    for k in (0, 1, 2):
+    t = T_world_geom_inv[:, :, :3, 3].reshape(B, 1, G * 3)
+    q = torch.baddbmm(t, points, A).view(B, points.shape[1], G, 3)
+    kinds = kind.tolist()
+    dense = max(set(kinds), key=kinds.count)
+    out = _primitive_distance(dense, q, params)
+    for k in sorted(set(kinds) - {dense}):
         sel = (kind == k).nonzero()[:, 0]
-        if not len(sel):
-            continue
-        qk, pk = q[:, :, sel], params[sel]
-        if k == 0:  # box
-            d = qk.abs() - pk
-            parts.append(d.clamp(min=0).square().sum(-1).add(eps).sqrt() + d.amax(-1).clamp(max=0))
-        elif k == 1:  # sphere
-            parts.append(qk.square().sum(-1).add(eps).sqrt() - pk[:, 0])
-        else:  # cylinder along z
-            dc = torch.stack([qk[..., :2].square().sum(-1).add(eps).sqrt() - pk[:, 0], qk[..., 2].abs() - pk[:, 1]],
-                             -1)
-            parts.append(dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + dc.amax(-1).clamp(max=0))
-        order.append(sel)
-    out = torch.cat(parts, -1)
-    if len(order) > 1:
-        out = out[..., torch.argsort(torch.cat(order))]
+        out = out.index_copy(-1, sel, _primitive_distance(k, q.index_select(2, sel), params[sel]))
     return out
 
 

@@ -176,6 +176,14 @@ class SDFGrid:
 
         The distance is differentiable w.r.t. ``points``; the gradient (the outward normal direction) too with
         ``grad_differentiable=True`` (inside the grid: the trilinear field's second derivatives)."""
+        return self._query(points, exact_outside, grad_differentiable, True)
+
+    def distance(self, points: "torch.Tensor", exact_outside: bool = True) -> "torch.Tensor":
+        """``(...,)`` signed distance; differentiable w.r.t. ``points``. The same values as ``self(points)``
+        without computing the gradient field."""
+        return self._query(points, exact_outside, False, False).distance
+
+    def _query(self, points, exact_outside: bool, grad_differentiable: bool, gradient: bool) -> SDFQuery:
         import torch
 
         pts = torch.as_tensor(points)
@@ -183,15 +191,11 @@ class SDFGrid:
             raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
         batch = pts.shape[:-1]
         flat = pts.reshape(-1, 3)
-        d, g = self._trilinear(flat, grad_differentiable)
+        d, g = self._trilinear(flat, grad_differentiable, gradient)
         out = self._outside_mask(flat)
         if out.any():
             d, g = self._fill_outside(flat, out, d, g, exact_outside)
-        return SDFQuery(d.reshape(batch).to(pts.dtype), g.reshape(*batch, 3).to(pts.dtype))
-
-    def distance(self, points: "torch.Tensor", exact_outside: bool = True) -> "torch.Tensor":
-        """``(...,)`` signed distance; differentiable w.r.t. ``points``."""
-        return self(points, exact_outside).distance
+        return SDFQuery(d.reshape(batch).to(pts.dtype), None if g is None else g.reshape(*batch, 3).to(pts.dtype))
 
     def _outside_mask(self, flat: "torch.Tensor") -> "torch.Tensor":
         import torch
@@ -199,8 +203,8 @@ class SDFGrid:
         g = (flat.detach().to(self.values.device, torch.float32) - self.origin) / self.voxel
         return ((g < 0) | (g > self._upper)).any(-1)
 
-    def _trilinear(self, flat: "torch.Tensor", grad_differentiable: bool = False
-                   ) -> tuple["torch.Tensor", "torch.Tensor"]:
+    def _trilinear(self, flat: "torch.Tensor", grad_differentiable: bool = False, gradient: bool = True
+                   ) -> tuple["torch.Tensor", "torch.Tensor | None"]:
         import torch
 
         p = flat.to(self.values.device, torch.float32)
@@ -222,6 +226,8 @@ class SDFGrid:
         c0 = c00 + (c10 - c00) * fy
         c1 = c01 + (c11 - c01) * fy
         d = c0 + (c1 - c0) * fz
+        if not gradient:
+            return d, None
         with contextlib.nullcontext() if grad_differentiable else torch.no_grad():
             gx = ((1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010)
                   + (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011))
@@ -247,13 +253,17 @@ class SDFGrid:
             lo = self.origin
             hi = self.origin + self._upper * self.voxel
             clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
-            dc, gc = self._trilinear(clamped)
+            dc, gc = self._trilinear(clamped, gradient=g is not None)
             delta = po - clamped
             dist_box = delta.norm(dim=-1).clamp_min(1e-12)
             d_out = dc.detach() + dist_box
+            if g is None:
+                return _scatter(d, out, d_out), None
             g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
             return _scatter(d, out, d_out), _scatter(g, out, g_out)
         dist = delta.norm(dim=-1).clamp_min(1e-12)
+        if g is None:
+            return _scatter(d, out, dist), None
         g_out = (delta / dist[:, None]).detach()
         return _scatter(d, out, dist), _scatter(g, out, g_out)
 

@@ -74,6 +74,19 @@ def test_outside_grid_falls_back_to_exact(mug, mug_sdf):
     assert ((qb.gradient.numpy() * (p - mug.center_mass)).sum(1) > 0).all()
 
 
+def test_distance_alone_equals_the_full_query(mug, mug_sdf):
+    # inside the grid, outside it (both fallbacks), with autograd: the same values and gradient w.r.t. the points
+    p = np.concatenate([_points(mug, 200, 3), [[0.3, 0.0, 0.05], [-0.5, 0.1, -0.2]]])
+    for exact in (True, False):
+        a = torch.tensor(p, dtype=torch.float32, requires_grad=True)
+        b = torch.tensor(p, dtype=torch.float32, requires_grad=True)
+        da, db = mug_sdf(a, exact_outside=exact).distance, mug_sdf.distance(b, exact_outside=exact)
+        assert torch.equal(da, db)
+        da.sum().backward()
+        db.sum().backward()
+        assert torch.equal(a.grad, b.grad)
+
+
 def test_grid_is_cached_on_disk(tiny, tmp_path):
     import time
 
