@@ -50,7 +50,8 @@ def project_cone(f: Tensor, axis: Tensor, mu: float, a_min: float) -> Tensor:
     t_new = torch.where(inside, t, t / tn * (mu * a_s))
     a_final = a_new.clamp_min(a_min)
     tn_new = t_new.norm(dim=-1, keepdim=True)
-    t_final = torch.where(tn_new > mu * a_final, t_new / tn_new.clamp_min(1e-12) * (mu * a_final), t_new)
+    cap = mu * a_final
+    t_final = torch.where(tn_new > cap, t_new / tn_new.clamp_min(1e-12) * cap, t_new)
     return a_final * axis + t_final
 
 
@@ -77,13 +78,17 @@ def cone_balanced_forces(points: Tensor, normals: Tensor, mu: float = 0.5, iters
     rel = (points - o) / length * m
     lip = (m.sum(1)[:, 0] * (1 + rel.square().sum(-1).amax(-1))).clamp_min(1.0)  # bound of ||W^T W||
     step = (1.0 / lip)[:, None, None]
-    f = (axis if init is None else project_cone(init, axis, mu, 1.0)) * m
+
+    def masked(x: Tensor) -> Tensor:  # without a mask every factor is 1 (x * 1 == x exactly): skip the kernel
+        return x if mask is None else x * m
+
+    f = masked(axis if init is None else project_cone(init, axis, mu, 1.0))
     y, f_prev = f, f
     for it in range(iters):
-        F = (y * m).sum(1, keepdim=True)
+        F = masked(y).sum(1, keepdim=True)
         T = torch.linalg.cross(rel, y, dim=-1).sum(1, keepdim=True)
-        grad = (F + torch.linalg.cross(T.expand_as(rel), rel, dim=-1)) * m
-        f_new = project_cone(y - step * grad, axis, mu, 1.0) * m
+        grad = masked(F + torch.linalg.cross(T.expand_as(rel), rel, dim=-1))
+        f_new = masked(project_cone(y - step * grad, axis, mu, 1.0))
         y = f_new + (it / (it + 3)) * (f_new - f_prev)
         f_prev = f_new
     f = f_prev

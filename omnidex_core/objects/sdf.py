@@ -215,8 +215,10 @@ class SDFGrid:
         nx, ny, nz = self.values.shape
         v = self.values.reshape(-1)
         base = (i0[:, 0] * ny + i0[:, 1]) * nz + i0[:, 2]
-        # index_select, not v[idx]: the same values, about half the time of advanced indexing on the CPU
-        c = [v.index_select(0, base + ((dx * ny + dy) * nz + dz)) for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)]
+        # the 8 corners in one index_select (not v[idx]: the same values in about half the time on the CPU)
+        corners = torch.tensor([(dx * ny + dy) * nz + dz for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)],
+                               device=base.device)
+        c = v.index_select(0, (base[:, None] + corners).reshape(-1)).view(-1, 8).unbind(1)
         c000, c001, c010, c011, c100, c101, c110, c111 = c
         fx, fy, fz = f[:, 0], f[:, 1], f[:, 2]
         c00 = c000 + (c100 - c000) * fx
