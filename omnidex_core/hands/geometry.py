@@ -238,6 +238,22 @@ def primitive_table(geoms_per_link: list[tuple[Geom, ...]]):
             np.asarray(params, dtype=float).reshape(-1, 3))
 
 
+def _sum3(x):
+    """``x.sum(-1)`` over a last dimension of 3; without autograd as two adds (the same values, a third of the
+    time of the reduction kernel over such a short dimension)."""
+    return x.sum(-1) if x.requires_grad else x[..., 0] + x[..., 1] + x[..., 2]
+
+
+def _max_last(x):
+    """``x.amax(-1)`` over a last dimension of 2 or 3; without autograd as element-wise maxima."""
+    import torch
+
+    if x.requires_grad:
+        return x.amax(-1)
+    out = torch.maximum(x[..., 0], x[..., 1])
+    return out if x.shape[-1] == 2 else torch.maximum(out, x[..., 2])
+
+
 def _primitive_distance(kind: int, q, params):
     """Signed distance (B, N, G) of points q (B, N, G, 3) in each primitive's frame, all of one ``kind``."""
     import torch
@@ -245,12 +261,12 @@ def _primitive_distance(kind: int, q, params):
     eps = 1e-12
     if kind == 0:  # box
         d = q.abs() - params
-        return d.clamp(min=0).square().sum(-1).add(eps).sqrt() + d.amax(-1).clamp(max=0)
+        return _sum3(d.clamp(min=0).square()).add(eps).sqrt() + _max_last(d).clamp(max=0)
     if kind == 1:  # sphere
-        return q.square().sum(-1).add(eps).sqrt() - params[:, 0]
+        return _sum3(q.square()).add(eps).sqrt() - params[:, 0]
     # cylinder along z
     dc = torch.stack([q[..., :2].square().sum(-1).add(eps).sqrt() - params[:, 0], q[..., 2].abs() - params[:, 1]], -1)
-    return dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + dc.amax(-1).clamp(max=0)
+    return dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + _max_last(dc).clamp(max=0)
 
 
 def signed_distance_torch(points, T_world_geom_inv, kind, params):
