@@ -50,6 +50,8 @@ def main() -> None:
                     "(numeric OptimConfig fields)")
     ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
                     "planning them evenly (GenerateConfig.balance_parts=False)")
+    ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=0.5' "
+                    "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
@@ -57,7 +59,9 @@ def main() -> None:
     optim = optim_from_text(None, args.weights, args.optim)
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
-                         balance_parts=not args.random_parts, settle=args.settle)
+                         balance_parts=not args.random_parts, settle=args.settle,
+                         sampler={"contacts": {k: float(v) for k, v in (kv.split("=") for kv in args.contacts.split(",") if kv)}}
+                         if args.contacts else {})
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

@@ -18,6 +18,11 @@ contact line, so a ``com_aim`` fraction of the rays is aimed from p1 through ``a
 is within ``com_cone_deg`` of the inward normal; never with ``cone_deg=0``, straight rays), and the valid pairs are ranked by the distance of the centre
 of mass from their contact line relative to the part size: the ``n`` are drawn among the best ``com_keep``
 fraction of the valid pairs (at least ``n``), so pairs through the centre of mass win where the part allows.
+Clearance from the other parts: where the target part borders others (a handle on a body, a trigger under a
+barrel), a hand holding contacts near the border also touches the neighbour, whose samples then outvote the part
+in the realised affordance. With ``clear_keep`` < 1 only that fraction of the valid pairs whose contacts lie
+farthest from any other part (the smaller of the two contacts' distances to the nearest of 4096 surface samples
+of the other parts) go on to the centre-of-mass ranking (at least ``n``; objects of one part: no effect).
 Exposure: a pair is dropped when either contact lies deeper than ``exposure_m`` inside the object's convex hull
 along every free direction near its normal (the inner wall or bottom of a mug, the body behind a handle: no room
 for a finger; see :func:`_exposed`), unless no pair is left.
@@ -58,6 +63,8 @@ class ContactSamplerConfig(BaseModel):
     com_keep: float = Field(0.25, gt=0, le=1)
     min_rays: int = Field(256, ge=1)
     exposure_m: float = Field(0.025, ge=0)
+    clear_keep: float = Field(1.0, gt=0, le=1, description="fraction of the valid pairs, farthest from the "
+                              "object's other parts, kept for the centre-of-mass ranking (1: no preference)")
 
 
 def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.ndarray:
@@ -101,6 +108,27 @@ def _exposed(asset: "ObjectAsset", points: np.ndarray, normals: np.ndarray, dept
     return reach <= depth
 
 
+_CLEARANCE_TREES: dict = {}
+
+
+def part_clearance(asset: "ObjectAsset", part: str, points: np.ndarray, n_samples: int = 4096) -> np.ndarray:
+    """(P,) metres from each point (object frame) to the nearest of ``n_samples`` seeded surface samples of the
+    object's parts other than ``part`` (inf when it has no other part). The tree is cached per geometry."""
+    from scipy.spatial import cKDTree
+
+    key = (asset.mesh_hash, tuple(asset.part_names), part, n_samples)
+    if key not in _CLEARANCE_TREES:
+        s = asset.sample_surface(n_samples, seed=0)
+        other = s.points[s.labels != asset.part_index(part)]
+        if len(_CLEARANCE_TREES) > 64:
+            _CLEARANCE_TREES.clear()
+        _CLEARANCE_TREES[key] = cKDTree(other) if len(other) else None
+    tree = _CLEARANCE_TREES[key]
+    if tree is None:
+        return np.full(len(points), np.inf)
+    return tree.query(np.asarray(points, float))[0]
+
+
 def _round(asset: "ObjectAsset", part: str, m: int, lo: float, hi: float, cone: float,
            rng: np.random.Generator, com: np.ndarray | None = None, com_aim: float = 0.0,
            com_cone: float = 0.0, exposure: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -141,7 +169,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
                             oversample: int = 8, dfc_threshold: float = 0.1, max_rounds: int = 4,
                             cone_deg: float = 15.0, com_aim: float = 0.5, com_cone_deg: float = 35.0,
                             com_keep: float = 0.25, min_rays: int = 256, exposure_m: float = 0.025,
-                            separation: tuple[float, float] | None = None,
+                            clear_keep: float = 1.0, separation: tuple[float, float] | None = None,
                             dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"
                             ) -> PrimaryContacts:
     """``n`` primary contact pairs on ``config.part`` (object frame): points/normals (n, 2, 3), dfc (n,).
@@ -150,7 +178,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     admissible pair exists. ``stats``: candidates, valid, rounds, acceptance (valid / candidates)."""
     ContactSamplerConfig(oversample=oversample, dfc_threshold=dfc_threshold, max_rounds=max_rounds,
                          cone_deg=cone_deg, com_aim=com_aim, com_cone_deg=com_cone_deg, com_keep=com_keep,
-                         min_rays=min_rays, exposure_m=exposure_m)
+                         min_rays=min_rays, exposure_m=exposure_m, clear_keep=clear_keep)
     if n < 1:
         raise ValueError(f"n must be >= 1, got {n}")
     lo, hi = separation or config.extra.get("separation_m", (1e-3, 0.2))
@@ -184,6 +212,11 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     pv = np.asarray(asset.mesh.vertices)[np.asarray(asset.mesh.faces)[asset.part_face_mask(part)].ravel()]
     size = float(np.linalg.norm(np.ptp(pv, axis=0))) or 1.0
     com_score = d_com / size
+    clearance = None
+    if clear_keep < 1 and len(valid) > n and len(asset.part_names) > 1:
+        clearance = part_clearance(asset, part, P.reshape(-1, 3)).reshape(-1, 2).min(1)
+        n_clear = max(n, int(np.ceil(clear_keep * len(valid))))
+        valid = np.sort(valid[np.argsort(-clearance[valid], kind="stable")[:n_clear]])
     if len(valid) >= n:
         n_keep = min(len(valid), max(n, int(np.ceil(com_keep * len(valid)))))
         best = valid[np.argsort(com_score[valid], kind="stable")[:n_keep]]
@@ -200,4 +233,6 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     out.stats = {"candidates": float(len(E)), "valid": float(len(valid)), "rounds": float(rounds),
                  "seeds": float(seeds), "acceptance": float(len(valid) / max(len(E), 1)),
                  "com_line_mm": float(1000 * d_com[idx].mean())}
+    if clearance is not None:
+        out.stats["clearance_mm"] = float(1000 * clearance[idx].mean())
     return out

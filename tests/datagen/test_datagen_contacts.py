@@ -63,3 +63,22 @@ def test_no_admissible_separation_is_a_clear_error():
     cfg = f_config(9, hand("leap"), asset, np.random.default_rng(0), part="cap")
     with pytest.raises(NoContactsError, match="cap"):
         sample_primary_contacts(asset, cfg, 8, np.random.default_rng(0), separation=(0.5, 0.6), max_rounds=1)
+
+
+def test_clear_keep_moves_contacts_away_from_the_other_parts():
+    from omnidex_core.datagen.contacts import part_clearance
+
+    asset = obj("drill_000")
+    cfg = f_config(3, hand("leap"), asset, np.random.default_rng(0), part="handle")
+
+    def clearance(keep):
+        pc = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), clear_keep=keep)
+        assert (_face_labels_at(asset, pc.points.reshape(-1, 3).double().numpy()) == asset.part_index("handle")).all()
+        return part_clearance(asset, "handle", pc.points.reshape(-1, 3).numpy()).reshape(-1, 2).min(1)
+
+    everywhere, cleared = clearance(1.0), clearance(0.25)
+    assert cleared.mean() > everywhere.mean() + 0.005
+    # points on another part lie within the sample spacing of its samples
+    s = asset.sample_surface(64, seed=0)
+    body = s.points[s.labels == asset.part_index("body")]
+    assert part_clearance(asset, "handle", body).max() < 0.01
