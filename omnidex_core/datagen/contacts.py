@@ -212,6 +212,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     pv = np.asarray(asset.mesh.vertices)[np.asarray(asset.mesh.faces)[asset.part_face_mask(part)].ravel()]
     size = float(np.linalg.norm(np.ptp(pv, axis=0))) or 1.0
     com_score = d_com / size
+    n_valid = len(valid)  # for the stats: before the clearance preference
     clearance = None
     if clear_keep < 1 and len(valid) > n and len(asset.part_names) > 1:
         clearance = part_clearance(asset, part, P.reshape(-1, 3)).reshape(-1, 2).min(1)
@@ -230,8 +231,8 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     out = PrimaryContacts(points=torch.as_tensor(P[idx], dtype=dtype, device=device),
                           normals=torch.as_tensor(N[idx], dtype=dtype, device=device),
                           dfc=torch.as_tensor(E[idx], dtype=dtype, device=device), part=part)
-    out.stats = {"candidates": float(len(E)), "valid": float(len(valid)), "rounds": float(rounds),
-                 "seeds": float(seeds), "acceptance": float(len(valid) / max(len(E), 1)),
+    out.stats = {"candidates": float(len(E)), "valid": float(n_valid), "rounds": float(rounds),
+                 "seeds": float(seeds), "acceptance": float(n_valid / max(len(E), 1)),
                  "com_line_mm": float(1000 * d_com[idx].mean())}
     if clearance is not None:
         out.stats["clearance_mm"] = float(1000 * clearance[idx].mean())
