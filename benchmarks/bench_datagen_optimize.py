@@ -2,7 +2,11 @@
 built-in object for the default number of steps, single-threaded. Prints seconds per batch and per grasp.
 
     python benchmarks/bench_datagen_optimize.py [--batch 64] [--object screwdriver_001] [--steps N] [--profile]
-        [--weights vote=1,...] [--vote-local N]
+        [--count-ops] [--weights vote=1,...] [--vote-local N]
+
+``--count-ops``: Python-level tensor calls per steady-state step (a ``TorchFunctionMode`` over 8 and 40 steps
+with the vote term on from the start, the difference / 32; backward not included), by the project function
+that made them. At 8 grasps most of a step's cost is per call, not per element.
 
 The pinches target the part "body": on an object with such a part and another one (mug_000, bottle_000) the
 affordance-vote term is active, on others (the screwdriver: handle / shaft) it is skipped.
@@ -35,6 +39,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=None)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--profile", action="store_true")
+    ap.add_argument("--count-ops", action="store_true")
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1'")
     ap.add_argument("--optim", default="", help="optimiser settings over the defaults, e.g. 'vote_start=0,"
                     "vote_local=128' (numeric OptimConfig fields)")
@@ -53,6 +58,8 @@ def main() -> None:
         with profile(activities=[ProfilerActivity.CPU]) as prof:
             optimise(hand, asset, init, OptimConfig(steps=20), geom)
         print(prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=25))
+    if a.count_ops:
+        count_ops(hand, asset, init, geom)
     t0 = time.perf_counter()
     res = optimise(hand, asset, init, cfg, geom)
     t1 = time.perf_counter()
@@ -68,6 +75,34 @@ def main() -> None:
     e = res.energies
     print(f"mean pen_depth {e['pen_depth'].mean() * 1000:.3f} mm  mean touch/region "
           f"{e['touch'].mean() / len(init.target_regions) * 1000:.2f} mm")
+
+
+def count_ops(hand, asset, init, geom) -> None:
+    import collections
+    import traceback
+
+    from torch.overrides import TorchFunctionMode
+
+    calls: collections.Counter = collections.Counter()
+
+    class Count(TorchFunctionMode):
+        def __torch_function__(self, func, types, args=(), kwargs=None):
+            frames = [f for f in traceback.extract_stack(limit=4)[:-1] if "omnidex_core" in f.filename]
+            if frames:
+                calls[f"{Path(frames[-1].filename).name}:{frames[-1].name}"] += 1
+            return func(*args, **(kwargs or {}))
+
+    per_steps = {}
+    for steps in (8, 40):
+        calls.clear()
+        with Count():
+            optimise(hand, asset, init, OptimConfig(steps=steps, vote_start=0), geom)
+        per_steps[steps] = calls.copy()
+    diff = per_steps[40]
+    diff.subtract(per_steps[8])
+    print(f"tensor calls per step (steady state, forward): {sum(diff.values()) / 32:.0f}")
+    for name, n in diff.most_common(10):
+        print(f"  {n / 32:7.1f}  {name}")
 
 
 if __name__ == "__main__":
