@@ -30,7 +30,7 @@ def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import optim_from_text, resolve_objects, resolve_types
+    from omnidex_core.cli.datagen_cmd import optim_from_text, parse_contacts, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
 
@@ -60,8 +60,8 @@ def main() -> None:
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=not args.random_parts, settle=args.settle,
-                         sampler={"contacts": {k: float(v) for k, v in (kv.split("=") for kv in args.contacts.split(",") if kv)}}
-                         if args.contacts else {})
+                         sampler={"contacts": c} if (c := parse_contacts([kv for kv in args.contacts.split(",")
+                                                                           if kv.strip()])) else {})
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

@@ -84,6 +84,15 @@ def parse_optim(items: list[str] | None) -> dict[str, float | int]:
                          "optimiser setting")
 
 
+def parse_contacts(items: list[str] | None) -> dict[str, float | int]:
+    """``["clear_keep=0.5"]`` -> AC-Sampler settings over the defaults, checked by ``ContactSamplerConfig``
+    (``GenerateConfig.sampler["contacts"]``)."""
+    from ..datagen.contacts import ContactSamplerConfig
+
+    return _parse_fields(items, ContactSamplerConfig, "--contacts", "clear_keep=0.5",
+                         tuple(ContactSamplerConfig.model_fields), "AC-Sampler setting")
+
+
 def optim_from_text(steps: int | None, weights: str, settings: str) -> dict:
     """``optim_settings`` from comma-separated ``NAME=VALUE`` lists (the benchmarks' ``--weights`` / ``--optim``
     form), e.g. ``optim_from_text(None, "vote=0,resist=10", "vote_start=0.5")``."""
@@ -161,6 +170,10 @@ def attach(app: typer.Typer) -> None:
         optim: Optional[list[str]] = typer.Option(None, "--optim", help="Optimiser setting over the defaults, "
                                                   "NAME=VALUE (repeatable), e.g. --optim vote_start=0.5 (numeric "
                                                   "fields of datagen.optimize.OptimConfig)."),
+        contacts: Optional[list[str]] = typer.Option(None, "--contacts", help="AC-Sampler setting over the "
+                                                     "defaults, NAME=VALUE (repeatable), e.g. --contacts "
+                                                     "clear_keep=0.5 (fields of datagen.contacts."
+                                                     "ContactSamplerConfig)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -180,7 +193,8 @@ def attach(app: typer.Typer) -> None:
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)))
+                             optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
+                             sampler={"contacts": c} if (c := parse_contacts(contacts)) else {})
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,

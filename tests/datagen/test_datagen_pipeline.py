@@ -168,9 +168,10 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
                               "--weight", "vote=1", "--weight", "resist=2.5", "--optim", "vote_start=0.5",
-                              "--optim", "vote_local=128", "--json"])
+                              "--optim", "vote_local=128", "--contacts", "clear_keep=0.5", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
+    assert params["sampler"] == {"contacts": {"clear_keep": 0.5}}
     assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
                                "vote_local": 128}
     assert isinstance(params["optim"]["vote_local"], int)
@@ -179,7 +180,9 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--weight", "vote=-1", ["vote", "greater than or equal"]),
                             ("--optim", "weights=1", ["unknown optimiser setting", "vote_start"]),
                             ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
-                            ("--optim", "steps=2.5", ["--optim", "steps"])):
+                            ("--optim", "steps=2.5", ["--optim", "steps"]),
+                            ("--contacts", "clear=1", ["unknown AC-Sampler setting", "clear_keep"]),
+                            ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"])):
         bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
                                   str(tmp_path / "bad"), opt, arg])
         assert bad.exit_code == 2, bad.output
