@@ -50,7 +50,7 @@ def main() -> None:
                     "(numeric OptimConfig fields)")
     ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
                     "planning them evenly (GenerateConfig.balance_parts=False)")
-    ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=0.5' "
+    ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=1' "
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")

@@ -22,7 +22,9 @@ Clearance from the other parts: where the target part borders others (a handle o
 barrel), a hand holding contacts near the border also touches the neighbour, whose samples then outvote the part
 in the realised affordance. With ``clear_keep`` < 1 only that fraction of the valid pairs whose contacts lie
 farthest from any other part (the smaller of the two contacts' distances to the nearest of 4096 surface samples
-of the other parts) go on to the centre-of-mass ranking (at least ``n``; objects of one part: no effect).
+of the other parts) go on to the centre-of-mass ranking (at least ``n``; objects of one part: no effect). The
+default keeps half for pad and side opposition and every pair for palm opposition (``clear_keep_palm``): a wrap
+moved away from the body loses more stability than it gains in affordance (docs/datagen.md).
 Exposure: a pair is dropped when either contact lies deeper than ``exposure_m`` inside the object's convex hull
 along every free direction near its normal (the inner wall or bottom of a mug, the body behind a handle: no room
 for a finger; see :func:`_exposed`), unless no pair is left.
@@ -63,8 +65,10 @@ class ContactSamplerConfig(BaseModel):
     com_keep: float = Field(0.25, gt=0, le=1)
     min_rays: int = Field(256, ge=1)
     exposure_m: float = Field(0.025, ge=0)
-    clear_keep: float = Field(1.0, gt=0, le=1, description="fraction of the valid pairs, farthest from the "
-                              "object's other parts, kept for the centre-of-mass ranking (1: no preference)")
+    clear_keep: float = Field(0.5, gt=0, le=1, description="pad and side opposition: fraction of the valid pairs, "
+                              "farthest from the object's other parts, kept for the centre-of-mass ranking (1: no "
+                              "preference)")
+    clear_keep_palm: float = Field(1.0, gt=0, le=1, description="the same for palm opposition")
 
 
 def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.ndarray:
@@ -169,7 +173,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
                             oversample: int = 8, dfc_threshold: float = 0.1, max_rounds: int = 4,
                             cone_deg: float = 15.0, com_aim: float = 0.5, com_cone_deg: float = 35.0,
                             com_keep: float = 0.25, min_rays: int = 256, exposure_m: float = 0.025,
-                            clear_keep: float = 1.0, separation: tuple[float, float] | None = None,
+                            clear_keep: float = 0.5, clear_keep_palm: float = 1.0, separation: tuple[float, float] | None = None,
                             dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"
                             ) -> PrimaryContacts:
     """``n`` primary contact pairs on ``config.part`` (object frame): points/normals (n, 2, 3), dfc (n,).
@@ -178,7 +182,8 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     admissible pair exists. ``stats``: candidates, valid, rounds, acceptance (valid / candidates)."""
     ContactSamplerConfig(oversample=oversample, dfc_threshold=dfc_threshold, max_rounds=max_rounds,
                          cone_deg=cone_deg, com_aim=com_aim, com_cone_deg=com_cone_deg, com_keep=com_keep,
-                         min_rays=min_rays, exposure_m=exposure_m, clear_keep=clear_keep)
+                         min_rays=min_rays, exposure_m=exposure_m, clear_keep=clear_keep,
+                         clear_keep_palm=clear_keep_palm)
     if n < 1:
         raise ValueError(f"n must be >= 1, got {n}")
     lo, hi = separation or config.extra.get("separation_m", (1e-3, 0.2))
@@ -214,6 +219,8 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     com_score = d_com / size
     n_valid = len(valid)  # for the stats: before the clearance preference
     clearance = None
+    if config.opposition == "palm":
+        clear_keep = clear_keep_palm
     if clear_keep < 1 and len(valid) > n and len(asset.part_names) > 1:
         clearance = part_clearance(asset, part, P.reshape(-1, 3)).reshape(-1, 2).min(1)
         n_clear = max(n, int(np.ceil(clear_keep * len(valid))))

@@ -69,15 +69,19 @@ def test_clear_keep_moves_contacts_away_from_the_other_parts():
     from omnidex_core.datagen.contacts import part_clearance
 
     asset = obj("drill_000")
-    cfg = f_config(3, hand("leap"), asset, np.random.default_rng(0), part="handle")
 
-    def clearance(keep):
-        pc = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), clear_keep=keep)
+    def clearance(type_id, **kw):
+        cfg = f_config(type_id, hand("leap"), asset, np.random.default_rng(0), part="handle")
+        pc = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), **kw)
         assert (_face_labels_at(asset, pc.points.reshape(-1, 3).double().numpy()) == asset.part_index("handle")).all()
         return part_clearance(asset, "handle", pc.points.reshape(-1, 3).numpy()).reshape(-1, 2).min(1)
 
-    everywhere, cleared = clearance(1.0), clearance(0.25)
-    assert cleared.mean() > everywhere.mean() + 0.005
+    # palm opposition (Medium Wrap): no preference by default, clear_keep_palm sets it
+    wrap = clearance(3)
+    assert np.array_equal(wrap, clearance(3, clear_keep=0.25))
+    assert clearance(3, clear_keep_palm=0.25).mean() > wrap.mean() + 0.005
+    # pad opposition (Palmar Pinch): half the valid pairs by default
+    assert clearance(9).mean() > clearance(9, clear_keep=1.0).mean() + 0.002
     # points on another part lie within the sample spacing of its samples
     s = asset.sample_surface(64, seed=0)
     body = s.points[s.labels == asset.part_index("body")]
