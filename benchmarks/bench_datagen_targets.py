@@ -50,6 +50,8 @@ def main() -> None:
                     "(numeric OptimConfig fields)")
     ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
                     "planning them evenly (GenerateConfig.balance_parts=False)")
+    ap.add_argument("--part-plan", default="match", choices=("count", "match", "votes"), help="how planned parts "
+                    "use the sampler's predicted votes (GenerateConfig.part_plan)")
     ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=1' "
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
@@ -59,7 +61,7 @@ def main() -> None:
     optim = optim_from_text(None, args.weights, args.optim)
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
-                         balance_parts=not args.random_parts, settle=args.settle,
+                         balance_parts=not args.random_parts, part_plan=args.part_plan, settle=args.settle,
                          sampler={"contacts": c} if (c := parse_contacts([kv for kv in args.contacts.split(",")
                                                                            if kv.strip()])) else {})
     t0 = time.perf_counter()

@@ -164,6 +164,10 @@ def attach(app: typer.Typer) -> None:
                                     "rests), unless that loses the object or an intended finger or part."),
         balance_parts: bool = typer.Option(True, "--balance-parts/--random-parts", help="Plan target parts so "
                                            "each object's feasible parts get grasps evenly, or draw one per unit."),
+        part_plan: str = typer.Option("match", "--part-plan", help="With --balance-parts: 'match' balances the "
+                                      "planned grasps per part and gives each part the types the sampler predicts "
+                                      "to realise it; 'votes' balances the predicted votes; 'count' only the "
+                                      "planned grasps."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
                                                    "NAME=VALUE (repeatable), e.g. --weight vote=0 --weight resist=10 "
                                                    "(fields of datagen.energies.EnergyWeights)."),
@@ -177,7 +181,7 @@ def attach(app: typer.Typer) -> None:
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
-        from ..datagen.pipeline import METHODS, GenerateConfig
+        from ..datagen.pipeline import METHODS, PART_PLANS, GenerateConfig
 
         st = state(ctx)
         stack = st.config()
@@ -187,12 +191,15 @@ def attach(app: typer.Typer) -> None:
             raise GenerateError(f"--method {method!r} is unknown; choose from {', '.join(METHODS)}")
         if executor not in ("local", "ray"):
             raise GenerateError(f"--executor {executor!r} is unknown; choose local or ray")
+        if part_plan not in PART_PLANS:
+            raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
         sim = stack.sim if sim is None else (None if sim.lower() == "none" else sim)
         if sim is not None:
             st.registry.get("sims", sim)
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
+                             part_plan=part_plan,
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
                              sampler={"contacts": c} if (c := parse_contacts(contacts)) else {})
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")

@@ -376,7 +376,8 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     return InitialPoses(
         wrist_pos=sel["wrist_pos"].contiguous(), wrist_rot=sel["wrist_rot"].contiguous(), q=sel["q"].contiguous(),
         center=sel["center"], force_dir=v, target_points=tp_t, target_normals=tn_t, target_regions=regions,
-        active_joints=plan.active.clone(), collisions=sel["count"].long(), config=config, stats=stats)
+        active_joints=plan.active.clone(), collisions=sel["count"].long(), config=config, stats=stats,
+        target_labels=torch.as_tensor(lab, device=dev).reshape(B, Kr))
 
 
 def sample_starts(hand: "HandModel", asset: "ObjectAsset", grasp_type, n: int, rng: np.random.Generator, *,

@@ -57,6 +57,11 @@ class GenerateConfig(BaseModel):
                                 "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
                                 "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
                                 "False: each unit draws its part at random (f_config)")
+    part_plan: Literal["count", "match", "votes"] = Field(
+        "match", description="omnidex with balance_parts: 'match' balances the planned grasps per part and gives "
+        "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
+        "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
+        "docs/datagen.md, \"Planning by the predicted vote\")")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
 
     @model_validator(mode="after")
@@ -87,12 +92,13 @@ def unit_seed(job_seed: int, key: str) -> int:
 
 
 def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], str] | None = None,
-               parts: Callable[[str, int], Sequence[str]] | None = None
+               parts: Callable[[str, int], Sequence[str]] | None = None,
+               prior: Callable[[str, int, str], dict[str, float] | None] | None = None
                ) -> tuple[list[WorkUnit], list[tuple[str, int, str]]]:
     """All work units of a job, and the (object, type, reason) pairs skipped as infeasible.
 
     ``parts(object, type)``: the parts that type may target on that object; given (and ``cfg.balance_parts``),
-    each unit is planned a part by :func:`balance_parts`."""
+    each unit is planned a part by :func:`balance_parts` (with ``prior``: by the votes it predicts)."""
     units, skipped = [], []
     n_batches = math.ceil(cfg.per_type / cfg.batch)
     for obj in cfg.objects:
@@ -106,32 +112,130 @@ def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], str] | None =
                 size = min(cfg.batch, cfg.per_type - b * cfg.batch)
                 units.append(WorkUnit(unit_key(obj, t, b), obj, t, b, size))
     if parts is not None and cfg.balance_parts and cfg.method == "omnidex":
-        units = balance_parts(units, parts, cfg.seed)
+        units = balance_parts(units, parts, cfg.seed, prior, cfg.part_plan)
     return units, skipped
 
 
-def balance_parts(units: Sequence[WorkUnit], parts: Callable[[str, int], Sequence[str]], seed: int = 0
-                  ) -> list[WorkUnit]:
+#: How :func:`balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
+PART_PLANS = ("count", "match", "votes")
+
+
+def balance_parts(units: Sequence[WorkUnit], parts: Callable[[str, int], Sequence[str]], seed: int = 0,
+                  prior: Callable[[str, int, str], dict[str, float] | None] | None = None,
+                  mode: str = "match") -> list[WorkUnit]:
     """Plan a target part per unit so that each object's parts get grasps as evenly as possible.
 
     Greedy, most constrained first: per object, the units whose type can target the fewest parts choose first, each
-    the feasible part with the fewest grasps planned so far (ties broken by a hash of the job seed, unit and part,
-    so the plan is the same on every run and resume). Units keep their order; a unit with no feasible part keeps
-    ``part=None``."""
+    the feasible part with the fewest grasps planned so far, ties broken by a hash of the job seed, unit and part
+    (so the plan is the same on every run and resume). Units keep their order; a unit with no feasible part keeps
+    ``part=None``.
+
+    ``prior(object, type, part)``: the predicted vote shares of that type's grasps on that part
+    (:func:`~.planning.vote_prior`; None: the sampler finds no start there, so the part is planned only when no
+    other is). With it (``mode`` "match" or "votes") the plan minimises sum(grasps per part ^ 2) + sum(size^2 *
+    (1 - share)) over the units, the share being that of the unit's grasps predicted to vote for its part:
+    "match" counts the grasps planned per part, so the balance comes first and among equally balanced plans
+    each part goes to the types predicted to realise it (a mug's handle to the pinches, its body to the wraps
+    that would touch the body from the handle); "votes" counts the grasps predicted to vote for each part, which
+    balances the realised parts at the price of planning more types on parts they are predicted to miss. The
+    greedy takes that cost unit by unit, then a local search (:func:`_improve_plan`) moves or swaps units while it
+    falls. "count" (or no prior): the plain rule above."""
+    if mode not in PART_PLANS:
+        raise ValueError(f"mode must be one of {PART_PLANS}, got {mode!r}")
+    if prior is None:
+        mode = "count"
     planned: dict[str, str] = {}
     by_obj: dict[str, list[WorkUnit]] = {}
     for u in units:
         by_obj.setdefault(u.object, []).append(u)
     for obj, group in by_obj.items():
-        options = {u.key: list(parts(obj, u.feix_id)) for u in group}
-        counts: dict[str, int] = {}
+        options, shares = {}, {}
+        for u in group:
+            opts = list(parts(obj, u.feix_id))
+            # a unit with one part has no choice: its prior is needed only to count its votes
+            ask = mode != "count" and (len(opts) > 1 or mode == "votes")
+            pr = {p: prior(obj, u.feix_id, p) if ask else {p: 1.0} for p in opts}
+            # parts the sampler cannot start on: only when nothing else is left
+            options[u.key] = [p for p in opts if pr[p] is not None] or opts
+            shares[u.key] = {p: pr[p] or {p: 1.0} for p in opts}
+        plan = _PartPlan(shares, planned, votes=mode == "votes")
         for u in sorted(group, key=lambda u: (len(options[u.key]), u.feix_id, u.index)):
-            if not options[u.key]:
-                continue
-            best = min(options[u.key], key=lambda p: (counts.get(p, 0), unit_seed(seed, f"{u.key}|{p}")))
-            counts[best] = counts.get(best, 0) + u.size
-            planned[u.key] = best
+            if options[u.key]:
+                plan.place(u, min(options[u.key], key=lambda p: (round(plan.delta(u, p), 9),
+                                                                 unit_seed(seed, f"{u.key}|{p}"))))
+        if mode != "count":
+            plan.improve([u for u in group if options[u.key]], options)
     return [dataclasses.replace(u, part=planned.get(u.key)) for u in units]
+
+
+class _PartPlan:
+    """One object's plan and its cost, sum over parts of counted grasps^2 + sum over units of size^2 * (1 - share
+    of its grasps predicted to vote for its part) (:func:`balance_parts`)."""
+
+    def __init__(self, shares: dict[str, dict[str, dict[str, float]]], planned: dict[str, str], votes: bool):
+        self.shares, self.planned, self.votes = shares, planned, votes
+        self.counts: dict[str, float] = {}
+
+    def _counted(self, u: WorkUnit, p: str) -> dict[str, float]:
+        return {q: u.size * s for q, s in self.shares[u.key][p].items()} if self.votes else {p: float(u.size)}
+
+    def _miss(self, u: WorkUnit, p: str) -> float:
+        return u.size ** 2 * (1.0 - self.shares[u.key][p].get(p, 0.0))
+
+    def _shift(self, add: dict[str, float], sub: dict[str, float]) -> float:
+        """Change of sum(counts^2) when ``add`` is counted and ``sub`` no longer is."""
+        keys = set(add) | set(sub)
+        return sum((self.counts.get(q, 0.0) + add.get(q, 0.0) - sub.get(q, 0.0)) ** 2 - self.counts.get(q, 0.0) ** 2
+                   for q in keys)
+
+    def _apply(self, add: dict[str, float], sub: dict[str, float]) -> None:
+        for q in set(add) | set(sub):
+            self.counts[q] = self.counts.get(q, 0.0) + add.get(q, 0.0) - sub.get(q, 0.0)
+
+    def delta(self, u: WorkUnit, p: str) -> float:
+        """Cost added by planning the (unplanned) unit ``u`` on ``p``."""
+        return self._shift(self._counted(u, p), {}) + self._miss(u, p)
+
+    def place(self, u: WorkUnit, p: str) -> None:
+        self._apply(self._counted(u, p), {})
+        self.planned[u.key] = p
+
+    def improve(self, group: list[WorkUnit], options: dict[str, list[str]], max_passes: int = 50) -> None:
+        """Local search: move a unit to another of its parts, or swap two units' parts, while the cost falls. The
+        greedy alone is order-bound: a wrap planned on a handle before the pinches that realise it better would
+        stay there."""
+        for _ in range(max_passes):
+            improved = False
+            for u in group:
+                old = self.planned[u.key]
+                for p in options[u.key]:
+                    if p == old:
+                        continue
+                    add, sub = self._counted(u, p), self._counted(u, old)
+                    if self._shift(add, sub) + self._miss(u, p) - self._miss(u, old) < -1e-9:
+                        self._apply(add, sub)
+                        self.planned[u.key], improved, old = p, True, p
+            for i, u in enumerate(group):
+                for v in group[i + 1:]:
+                    pu, pv = self.planned[u.key], self.planned[v.key]
+                    if pu == pv or pv not in options[u.key] or pu not in options[v.key]:
+                        continue
+                    add = _merged(self._counted(u, pv), self._counted(v, pu))
+                    sub = _merged(self._counted(u, pu), self._counted(v, pv))
+                    gain = (self._shift(add, sub) + self._miss(u, pv) + self._miss(v, pu) - self._miss(u, pu)
+                            - self._miss(v, pv))
+                    if gain < -1e-9:
+                        self._apply(add, sub)
+                        self.planned[u.key], self.planned[v.key], improved = pv, pu, True
+            if not improved:
+                return
+
+
+def _merged(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
+    out = dict(a)
+    for q, v in b.items():
+        out[q] = out.get(q, 0.0) + v
+    return out
 
 
 class UnitResult(BaseModel):
@@ -300,7 +404,19 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     def feasible(obj: str, t: int) -> str:
         return "" if parts(obj, t) else f"no part of {obj} suits grasp type {t}"
 
-    units, skipped = plan_units(cfg, feasible, parts)
+    priors: dict[tuple[str, int, str], dict[str, float] | None] = {}
+
+    def prior(obj: str, t: int, part: str) -> dict[str, float] | None:
+        """The sampler's predicted votes for (object, type, part), from the type's first unit's seed and size."""
+        if (obj, t, part) not in priors:
+            from .planning import vote_prior
+
+            priors[(obj, t, part)] = vote_prior(hand, assets[obj], get_grasp_type(t), part,
+                                                unit_seed(cfg.seed, unit_key(obj, t, 0)), min(cfg.batch, cfg.per_type),
+                                                cfg.sampler.get("contacts"), cfg.sampler.get("initial"))
+        return priors[(obj, t, part)]
+
+    units, skipped = plan_units(cfg, feasible, parts, prior)
     if not units:
         raise OmniDexError("nothing to generate: every (object, grasp type) pair is infeasible")
     keys = [u.key for u in units]

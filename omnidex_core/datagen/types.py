@@ -84,6 +84,9 @@ class InitialPoses:
     collisions: torch.Tensor  # (B,) long: skeleton-object collision count that passed the threshold
     config: GraspConfiguration
     stats: dict[str, float] = field(default_factory=dict)  # sampler bookkeeping (acceptance rate, rounds, ...)
+    # (B, K) long: the object part each target's ray projection hit before snapping to the target part (-1: the
+    # ray missed and the SDF projected it): where the designated regions land as placed (datagen.planning)
+    target_labels: torch.Tensor | None = None
 
 
 @dataclass

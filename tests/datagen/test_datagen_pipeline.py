@@ -53,6 +53,59 @@ def test_planned_parts_spread_each_objects_grasps_evenly_and_deterministically()
     assert all(u.part is None for u in random_parts)
 
 
+def test_planning_by_predicted_votes_gives_the_part_beside_the_body_to_the_types_that_realise_it():
+    # types 1-2 wrap the handle and are predicted to vote mostly for the body; types 3-4 pinch it cleanly
+    options = {1: ["handle", "body"], 2: ["handle", "body"], 3: ["handle", "body"], 4: ["handle", "body"]}
+    wrap = {"handle": {"handle": 0.3, "body": 0.7}, "body": {"body": 1.0}}
+    pinch = {"handle": {"handle": 1.0}, "body": {"body": 1.0}}
+
+    def prior(obj, t, part):
+        return (wrap if t <= 2 else pinch)[part]
+
+    cfg = _cfg(objects=["mug"], types=list(options), per_type=8, batch=8, balance_parts=True)
+    units, _ = plan_units(cfg, lambda o, t: "", lambda o, t: options[t], prior)
+    # the greedy alone (types in id order) puts wrap 2 on the handle; the local search swaps it with a pinch
+    assert {u.feix_id: u.part for u in units} == {1: "body", 2: "body", 3: "handle", 4: "handle"}
+    assert plan_units(cfg, lambda o, t: "", lambda o, t: options[t], prior)[0] == units  # deterministic
+    # without the prior (or with part_plan "count") every grasp counts for its part: two units each, any pair
+    for counted in (plan_units(cfg, lambda o, t: "", lambda o, t: options[t])[0],
+                    plan_units(cfg.model_copy(update={"part_plan": "count"}), lambda o, t: "",
+                               lambda o, t: options[t], prior)[0]):
+        assert sorted(u.part for u in counted) == ["body", "body", "handle", "handle"]
+    # "votes" balances the predicted votes: when every type spills from the handle onto the body, all go to the
+    # handle (expected votes 12.8 / 19.2) where "match" keeps two on each part (6.4 / 25.6)
+    spill = {"handle": {"handle": 0.4, "body": 0.6}, "body": {"body": 1.0}}
+    for mode, n_handle in (("votes", 4), ("match", 2)):
+        plan, _ = plan_units(cfg.model_copy(update={"part_plan": mode}), lambda o, t: "", lambda o, t: options[t],
+                             lambda o, t, p: spill[p])
+        assert sum(u.part == "handle" for u in plan) == n_handle, mode
+    # a part the sampler cannot start on is planned only when nothing else is left
+    blocked, _ = plan_units(cfg, lambda o, t: "", lambda o, t: {**options, 1: ["handle"]}[t],
+                            lambda o, t, p: None if p == "handle" else prior(o, t, p))
+    assert {u.feix_id: u.part for u in blocked} == {1: "handle", 2: "body", 3: "body", 4: "body"}
+
+
+def test_vote_prior_predicts_that_a_wrap_on_a_mug_handle_lands_on_the_body():
+    from omnidex_core.datagen.planning import shares_from_rays, shares_from_votes, vote_prior
+    from omnidex_core.objects.source import find_object
+    from omnidex_core.taxonomy import get_grasp_type
+
+    # 2 of 4 start poses vote for the body: 0.4 + 0.6 * 0.5 for the body, the rest as the other votes went
+    assert shares_from_votes(["body", "handle", "", "spout"], "body") == pytest.approx(
+        {"body": 0.7, "handle": 0.15, "spout": 0.15})
+    assert shares_from_votes(["handle"] * 3, "handle") == {"handle": 1.0}
+    # 1 of 3 ray hits on the handle (the miss does not count): 1 - 0.8 / 3 for the body
+    assert shares_from_rays([[0, 0, -1, 1]], ["body", "handle"], "body") == pytest.approx(
+        {"body": 1 - 0.8 / 3, "handle": 0.8 / 3})
+    leap, mug = registry().shared("hands", "leap"), find_object("mug_000")
+    wrap = vote_prior(leap, mug, get_grasp_type(3), "handle", seed=1, n=8)  # Medium Wrap
+    pinch = vote_prior(leap, mug, get_grasp_type(23), "handle", seed=1, n=8)  # Adduction Grip: between two fingers
+    body = vote_prior(leap, mug, get_grasp_type(7), "body", seed=1, n=8)  # Prismatic 3 Finger on the body
+    assert sum(wrap.values()) == pytest.approx(1.0)
+    assert wrap["handle"] < 0.5 < wrap["body"]
+    assert pinch["handle"] > wrap["handle"] + 0.2 and body["body"] > 0.9
+
+
 @pytest.fixture(scope="module")
 def generated(tmp_path_factory):
     out = tmp_path_factory.mktemp("gen") / "ds"
@@ -168,10 +221,11 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
                               "--weight", "vote=1", "--weight", "resist=2.5", "--optim", "vote_start=0.5",
-                              "--optim", "vote_local=128", "--contacts", "clear_keep=0.5", "--json"])
+                              "--optim", "vote_local=128", "--contacts", "clear_keep=0.5", "--part-plan", "votes",
+                              "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
-    assert params["sampler"] == {"contacts": {"clear_keep": 0.5}}
+    assert params["sampler"] == {"contacts": {"clear_keep": 0.5}} and params["part_plan"] == "votes"
     assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
                                "vote_local": 128}
     assert isinstance(params["optim"]["vote_local"], int)
@@ -182,7 +236,8 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
                             ("--optim", "steps=2.5", ["--optim", "steps"]),
                             ("--contacts", "clear=1", ["unknown AC-Sampler setting", "clear_keep"]),
-                            ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"])):
+                            ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"]),
+                            ("--part-plan", "best", ["--part-plan", "'best'", "match"])):
         bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
                                   str(tmp_path / "bad"), opt, arg])
         assert bad.exit_code == 2, bad.output
