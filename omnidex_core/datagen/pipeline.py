@@ -416,7 +416,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
                                                 cfg.sampler.get("contacts"), cfg.sampler.get("initial"))
         return priors[(obj, t, part)]
 
-    units, skipped = plan_units(cfg, feasible, parts, prior)
+    units, skipped = plan_units(cfg, feasible)  # the keys; the parts are planned below unless all are done
     if not units:
         raise OmniDexError("nothing to generate: every (object, grasp type) pair is infeasible")
     keys = [u.key for u in units]
@@ -426,13 +426,18 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         store.set_plan(vtable, keys)
     done = store.completed_units(GRASPS_TABLE)
     vdone = store.completed_units(vtable) if vtable else set()
+    planned, t_plan = any(u.key not in done for u in units), time.perf_counter()
+    if planned:  # the same plan as the first run's (deterministic)
+        units, _ = plan_units(cfg, feasible, parts, prior)
+    t_plan = time.perf_counter() - t_plan
     tasks: list[tuple[Callable, tuple]] = []
     for u in units:
         if u.key not in done:
             tasks.append((generate_unit, (str(store.root), cfg, u)))
         elif vtable and u.key not in vdone:
             tasks.append((_validate_only, (str(store.root), cfg, u.key)))
-    run = GenerateRun(units_skipped_existing=len(units) - len(tasks), infeasible=skipped, seconds={})
+    run = GenerateRun(units_skipped_existing=len(units) - len(tasks), infeasible=skipped,
+                      seconds={"plan": t_plan} if planned else {})
     t0 = time.perf_counter()
     if progress:
         progress(0, len(tasks))
@@ -452,5 +457,5 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         run.units_done += 1
         if progress:
             progress(run.units_done, len(tasks))
-    run.elapsed_s = time.perf_counter() - t0
+    run.elapsed_s = time.perf_counter() - t0 + t_plan  # the planning is part of the job's time
     return run
