@@ -590,7 +590,13 @@ def markdown_table(rows: Mapping[str, DatasetMetrics]) -> str:
 def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "fc",
                         config: MetricsConfig | None = None) -> DatasetMetrics:
     """:func:`dataset_metrics` of a dataset directory: its grasps, one validation table (``sim`` or the only one
-    for ``protocol``), contact maps rebuilt from the stored objects, and every object's targetable parts."""
+    for ``protocol``), contact maps rebuilt from the stored objects, and every object's targetable parts.
+
+    ``path`` may also be a list of dataset directories of one hand, measured pooled as one dataset (e.g. one job
+    split over objects into several runs: unit seeds depend only on the job seed and the unit, and parts are
+    planned per object, so the pooled runs hold the single job's grasps)."""
+    import pandas as pd
+
     from ..dataset.records import GRASPS_TABLE, validation_table
     from ..dataset.store import DatasetStore
     from ..errors import DatasetError
@@ -599,19 +605,33 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     from ..taxonomy import get_grasp_type
     from .configuration import feasible_parts
 
-    store = DatasetStore.open(path)
-    grasps = store.to_pandas(GRASPS_TABLE)
-    if grasps.empty:
-        raise DatasetError(f"{path}: the dataset has no grasps")
-    tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
-    if sim is not None:
-        tables = [t for t in tables if t == validation_table(sim, protocol)]
-    validation = store.to_pandas(tables[0]) if tables else None
-    hand = registry().shared("hands", str(grasps["hand"].iloc[0]))
-    assets = {name: dataset_object(store, name) for name in grasps["object"].unique()}
-    types = [int(t) for t in store.manifest.params.get("types", sorted(grasps["feix_id"].dropna().unique()))]
-    targets = {name: sorted({p for t in types for p in feasible_parts(get_grasp_type(t), a)})
-               for name, a in assets.items()}
+    paths = list(path) if isinstance(path, (list, tuple)) else [path]
+    frames, validations, assets, targets = [], [], {}, {}
+    for p in paths:
+        store = DatasetStore.open(p)
+        grasps = store.to_pandas(GRASPS_TABLE)
+        if grasps.empty:
+            raise DatasetError(f"{p}: the dataset has no grasps")
+        tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
+        if sim is not None:
+            tables = [t for t in tables if t == validation_table(sim, protocol)]
+        if tables:
+            validations.append(store.to_pandas(tables[0]))
+        types = [int(t) for t in store.manifest.params.get("types", sorted(grasps["feix_id"].dropna().unique()))]
+        for name in grasps["object"].unique():
+            assets[name] = dataset_object(store, name)
+            targets[name] = sorted({q for t in types for q in feasible_parts(get_grasp_type(t), assets[name])})
+        frames.append(grasps)
+    grasps = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
+    hands = sorted(set(grasps["hand"].astype(str)))
+    if len(hands) != 1:
+        raise DatasetError(f"{', '.join(map(str, paths))}: pooled datasets must be of one hand, found {hands}")
+    if validations and len(validations) != len(paths):
+        raise DatasetError(f"{', '.join(map(str, paths))}: only some of the pooled datasets have a {protocol} "
+                           "validation table")
+    validation = (pd.concat(validations, ignore_index=True) if len(validations) > 1
+                  else validations[0] if validations else None)
+    hand = registry().shared("hands", hands[0])
     maps = contact_maps_from_grasps(hand, assets, grasps)
     return dataset_metrics(grasps, validation, hand_name=hand.name, contact_maps=maps, target_parts=targets,
                            config=config)

@@ -210,6 +210,17 @@ def test_generate_cli_and_metrics(tmp_path, monkeypatch):
     assert m.exit_code == 0, m.output
     metrics = json.loads(m.stdout)["metrics"]
     assert metrics["n_grasps"] == 2 and metrics["fingers_match_rate"] is not None
+    # a second run of the job's other type, pooled with the first: measured as one dataset of both
+    from omnidex_core.datagen.metrics import metrics_for_dataset
+
+    other = tmp_path / "cli2"
+    assert runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "12", "--per-type", "2",
+                               "--batch", "2", "--out", str(other), "--workers", "1", "--sim", "none", "--steps",
+                               "20"]).exit_code == 0
+    pooled = metrics_for_dataset([out, other])
+    assert pooled.n_grasps == 4 and pooled.n_objects == 1
+    assert pooled.fingers_match_rate == pytest.approx(
+        (2 * metrics["fingers_match_rate"] + 2 * metrics_for_dataset(other).fingers_match_rate) / 4)
     bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "6", "--out",
                               str(tmp_path / "x")])
     assert bad.exit_code == 2 and "Prismatic 4 Finger" in bad.stderr and "not feasible" in bad.stderr
