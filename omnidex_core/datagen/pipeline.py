@@ -138,7 +138,7 @@ def balance_parts(units: Sequence[WorkUnit], parts: Callable[[str, int], Sequenc
     each part goes to the types predicted to realise it (a mug's handle to the pinches, its body to the wraps
     that would touch the body from the handle); "votes" counts the grasps predicted to vote for each part, which
     balances the realised parts at the price of planning more types on parts they are predicted to miss. The
-    greedy takes that cost unit by unit, then a local search (:func:`_improve_plan`) moves or swaps units while it
+    greedy takes that cost unit by unit, then a local search (`_PartPlan.improve`) moves or swaps units while it
     falls. "count" (or no prior): the plain rule above."""
     if mode not in PART_PLANS:
         raise ValueError(f"mode must be one of {PART_PLANS}, got {mode!r}")
