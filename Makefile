@@ -10,13 +10,14 @@ OUT    ?= out
 
 install: $(STAMP)
 
-# torch is pinned to the CPU build first: an unpinned torch would pull a multi-GB CUDA build.
-$(STAMP): pyproject.toml setup.py examples/omnidex-example-hand/pyproject.toml
+# torch is pinned to the CPU build first: an unpinned torch would pull a multi-GB CUDA build. constraints.txt pins
+# the physics and geometry libraries to the versions the README's figures were measured with.
+$(STAMP): pyproject.toml setup.py constraints.txt examples/omnidex-example-hand/pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q torch==2.13.0
-	$(BIN)/python -m pip install -q -e ".[all,dev]"
-	$(BIN)/python -m pip install -q -e examples/omnidex-example-hand
+	$(BIN)/python -m pip install -q -c constraints.txt -e ".[all,dev]"
+	$(BIN)/python -m pip install -q -c constraints.txt -e examples/omnidex-example-hand
 	touch $(STAMP)
 
 test: $(STAMP)
