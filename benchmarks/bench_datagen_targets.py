@@ -32,7 +32,7 @@ def main() -> None:
 
     from omnidex_core.cli.datagen_cmd import optim_from_text, parse_contacts, resolve_objects, resolve_types
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
-    from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
+    from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
     torch.set_num_threads(1)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -50,7 +50,7 @@ def main() -> None:
                     "(numeric OptimConfig fields)")
     ap.add_argument("--random-parts", action="store_true", help="draw each unit's target part at random instead of "
                     "planning them evenly (GenerateConfig.balance_parts=False)")
-    ap.add_argument("--part-plan", default="match", choices=("count", "match", "votes"), help="how planned parts "
+    ap.add_argument("--part-plan", default="match", choices=PART_PLANS, help="how planned parts "
                     "use the sampler's predicted votes (GenerateConfig.part_plan)")
     ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=1' "
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
@@ -72,7 +72,7 @@ def main() -> None:
     console.print(f"hand {args.hand}: {run.grasps} grasps ({run.validated} validated) in {wall:.0f} s on "
                   f"{args.workers} worker(s): {run.validated / wall if wall else 0:.2f} validated grasps/s; "
                   f"{run.failed_units} unit(s) failed, {len(run.infeasible or [])} (object, type) pairs infeasible")
-    console.print(f"stage seconds (summed over workers): {json.dumps({k: round(v, 1) for k, v in (run.seconds or {}).items()})}")
+    console.print(f"stage seconds (summed over workers; 'plan': the parent's): {json.dumps({k: round(v, 1) for k, v in (run.seconds or {}).items()})}")
     console.print(format_table({args.hand: m}))
     data = m.model_dump()
     for key, op, thr, label in TARGETS:

@@ -173,7 +173,8 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
                             oversample: int = 8, dfc_threshold: float = 0.1, max_rounds: int = 4,
                             cone_deg: float = 15.0, com_aim: float = 0.5, com_cone_deg: float = 35.0,
                             com_keep: float = 0.25, min_rays: int = 256, exposure_m: float = 0.025,
-                            clear_keep: float = 0.5, clear_keep_palm: float = 1.0, separation: tuple[float, float] | None = None,
+                            clear_keep: float = 0.5, clear_keep_palm: float = 1.0,
+                            separation: tuple[float, float] | None = None,
                             dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"
                             ) -> PrimaryContacts:
     """``n`` primary contact pairs on ``config.part`` (object frame): points/normals (n, 2, 3), dfc (n,).

@@ -622,15 +622,14 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
             assets[name] = dataset_object(store, name)
             targets[name] = sorted({q for t in types for q in feasible_parts(get_grasp_type(t), assets[name])})
         frames.append(grasps)
-    grasps = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
+    grasps = pd.concat(frames, ignore_index=True)
     hands = sorted(set(grasps["hand"].astype(str)))
     if len(hands) != 1:
         raise DatasetError(f"{', '.join(map(str, paths))}: pooled datasets must be of one hand, found {hands}")
     if validations and len(validations) != len(paths):
         raise DatasetError(f"{', '.join(map(str, paths))}: only some of the pooled datasets have a {protocol} "
                            "validation table")
-    validation = (pd.concat(validations, ignore_index=True) if len(validations) > 1
-                  else validations[0] if validations else None)
+    validation = pd.concat(validations, ignore_index=True) if validations else None
     hand = registry().shared("hands", hands[0])
     maps = contact_maps_from_grasps(hand, assets, grasps)
     return dataset_metrics(grasps, validation, hand_name=hand.name, contact_maps=maps, target_parts=targets,

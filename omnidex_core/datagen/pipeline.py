@@ -16,7 +16,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -33,6 +33,11 @@ __all__ = ["GenerateConfig", "WorkUnit", "plan_units", "generate_unit", "run_gen
 METHODS = ("dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex")
 #: Units that could not be generated, with the error (their grasps unit is written empty, so it is not retried).
 FAILURES_TABLE = "failures"
+
+
+#: How :func:`balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
+PartPlan = Literal["count", "match", "votes"]
+PART_PLANS: tuple[str, ...] = get_args(PartPlan)
 
 
 class GenerateConfig(BaseModel):
@@ -57,7 +62,7 @@ class GenerateConfig(BaseModel):
                                 "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
                                 "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
                                 "False: each unit draws its part at random (f_config)")
-    part_plan: Literal["count", "match", "votes"] = Field(
+    part_plan: PartPlan = Field(
         "match", description="omnidex with balance_parts: 'match' balances the planned grasps per part and gives "
         "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
         "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
@@ -114,10 +119,6 @@ def plan_units(cfg: GenerateConfig, feasible: Callable[[str, int], str] | None =
     if parts is not None and cfg.balance_parts and cfg.method == "omnidex":
         units = balance_parts(units, parts, cfg.seed, prior, cfg.part_plan)
     return units, skipped
-
-
-#: How :func:`balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
-PART_PLANS = ("count", "match", "votes")
 
 
 def balance_parts(units: Sequence[WorkUnit], parts: Callable[[str, int], Sequence[str]], seed: int = 0,
@@ -426,9 +427,14 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         store.set_plan(vtable, keys)
     done = store.completed_units(GRASPS_TABLE)
     vdone = store.completed_units(vtable) if vtable else set()
-    planned, t_plan = any(u.key not in done for u in units), time.perf_counter()
-    if planned:  # the same plan as the first run's (deterministic)
-        units, _ = plan_units(cfg, feasible, parts, prior)
+    # parts are planned per object, so only the objects with unfinished units need it (the same plan as the first
+    # run's: deterministic); finished units are not generated again and keep part=None here
+    pending = [o for o in cfg.objects if any(u.object == o and u.key not in done for u in units)]
+    planned, t_plan = bool(pending), time.perf_counter()
+    if planned:
+        replanned = {u.key: u for u in plan_units(cfg.model_copy(update={"objects": pending}), feasible, parts,
+                                                  prior)[0]}
+        units = [replanned.get(u.key, u) for u in units]
     t_plan = time.perf_counter() - t_plan
     tasks: list[tuple[Callable, tuple]] = []
     for u in units:

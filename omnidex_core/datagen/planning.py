@@ -12,11 +12,12 @@ Tax-DFCSampler puts the hand shows this before any optimisation, in two ways tha
   off the object there); predicted share ``PRIOR_FLOOR + (1 - PRIOR_FLOOR) * (share of poses voting for the
   part)`` (the optimiser's vote term realises some of the rest).
 
-The rest of each share goes to the other parts as the hits / votes did. On the 5-object LEAP runs at 8 grasps
-per unit (191 (object, type, part) units with a realised affordance match; docs/datagen.md, "Planning by the
-predicted vote"), correlation with the unit's realised match: rays 0.61, relaxed vote 0.78, average 0.78; among
-the parts of one type on one object (what the plan chooses between) 0.52 / 0.87 / 0.87; among the types
-planned on one part 0.23 / 0.25 / 0.34. :func:`~.pipeline.balance_parts` plans with them.
+The rest of each share goes to the other parts as the hits / votes did. Over 191 (object, type, part) units of
+three 5-object LEAP runs at 8 grasps per unit (``python benchmarks/bench_vote_prior.py runs/s9-b8-default
+runs/s9-b8-match-ray runs/s9-b8-vote-expected``; docs/datagen.md, "Planning by the predicted vote"), correlation
+with the unit's realised affordance match: rays 0.61, relaxed vote 0.78, average 0.78; among the parts of one type
+on one object (what the plan chooses between) 0.52 / 0.87 / 0.87; among the types planned on one part 0.24 /
+0.28 / 0.35. :func:`~.pipeline.balance_parts` plans with them.
 """
 
 from __future__ import annotations
@@ -32,14 +33,16 @@ if TYPE_CHECKING:
     from ..hands.model import HandModel
     from ..objects.asset import ObjectAsset
 
-__all__ = ["PRIOR_DELTA", "PRIOR_FLOOR", "RAY_SLOPE", "vote_prior", "shares_from_rays", "shares_from_votes"]
+__all__ = ["PRIOR_DELTA", "PRIOR_FLOOR", "RAY_SLOPE", "vote_prior", "prior_components", "shares_from_rays",
+           "shares_from_votes"]
 
 #: Contact distance of the relaxed vote on the start poses (m).
 PRIOR_DELTA = 0.02
-#: Share of grasps that realise the part when no start pose votes for it (44 % measured, rounded down).
+#: Share of grasps that realise the part when no start pose votes for it (0.40 over the 40 such units of the runs
+#: above, printed by benchmarks/bench_vote_prior.py).
 PRIOR_FLOOR = 0.4
-#: Realised share = 1 - RAY_SLOPE * (ray hits on other parts); fitted by eye to the 5-object run's bins
-#: (0 -> 0.96, 0.2 -> 0.9, 0.4 -> 0.67, 0.7 -> 0.39).
+#: Realised share = 1 - RAY_SLOPE * (ray hits on other parts), fitted by eye to the same runs (the bench prints
+#: the realised match by bins of this prediction: <= 0.5 -> 0.38, 0.5-0.7 -> 0.58, 0.7-0.85 -> 0.77, above 0.94).
 RAY_SLOPE = 0.8
 
 
@@ -71,11 +74,11 @@ def shares_from_votes(votes: list[str], part: str) -> dict[str, float]:
     return _split(part, PRIOR_FLOOR + (1.0 - PRIOR_FLOOR) * (1.0 - len(others) / len(votes)), others)
 
 
-def vote_prior(hand: "HandModel", asset: "ObjectAsset", grasp_type: Any, part: str, seed: int, n: int,
-               contacts: dict | None = None, initial: dict | None = None) -> dict[str, float] | None:
-    """Predicted vote shares (part -> share, summing to 1) of ``n`` grasps of ``grasp_type`` on ``part``, from the
-    sampler's initial poses drawn with ``seed`` (a unit's seed: the poses that unit starts from when it is planned
-    this part); None when the sampler finds no admissible start on the part (the unit would fall back)."""
+def prior_components(hand: "HandModel", asset: "ObjectAsset", grasp_type: Any, part: str, seed: int, n: int,
+                     contacts: dict | None = None, initial: dict | None = None
+                     ) -> tuple[dict[str, float], dict[str, float]] | None:
+    """The two predictions :func:`vote_prior` averages, (regions' rays, relaxed vote), from the sampler's initial
+    poses drawn with ``seed``; None when the sampler finds no admissible start on the part."""
     from .initial import sample_starts
     from .semantics import contact_map
     from .states import rotmat_to_quat_wxyz
@@ -92,6 +95,16 @@ def vote_prior(hand: "HandModel", asset: "ObjectAsset", grasp_type: Any, part: s
     for b in range(qpos.shape[0]):
         near = cm.part[cm.in_contact[b]]
         votes.append(names[int(torch.bincount(near, minlength=len(names)).argmax())] if len(near) else "")
-    rays = shares_from_rays(init.target_labels.cpu().numpy(), names, part)
-    relaxed = shares_from_votes(votes, part)
+    return shares_from_rays(init.target_labels.cpu().numpy(), names, part), shares_from_votes(votes, part)
+
+
+def vote_prior(hand: "HandModel", asset: "ObjectAsset", grasp_type: Any, part: str, seed: int, n: int,
+               contacts: dict | None = None, initial: dict | None = None) -> dict[str, float] | None:
+    """Predicted vote shares (part -> share, summing to 1) of ``n`` grasps of ``grasp_type`` on ``part``, from the
+    sampler's initial poses drawn with ``seed`` (a unit's seed: the poses that unit starts from when it is planned
+    this part); None when the sampler finds no admissible start on the part (the unit would fall back)."""
+    both = prior_components(hand, asset, grasp_type, part, seed, n, contacts, initial)
+    if both is None:
+        return None
+    rays, relaxed = both
     return {p: 0.5 * (rays.get(p, 0.0) + relaxed.get(p, 0.0)) for p in dict.fromkeys([*rays, *relaxed])}

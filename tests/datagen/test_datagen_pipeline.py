@@ -48,6 +48,9 @@ def test_planned_parts_spread_each_objects_grasps_evenly_and_deterministically()
         counts = {p: list(planned.values()).count(p) for p in ("handle", "body", "rim")}
         assert max(counts.values()) - min(counts.values()) <= 1, counts  # 5 units over 3 parts: 2/2/1
     assert plan_units(cfg, lambda o, t: "", lambda o, t: options[t])[0] == units  # same plan on a resume
+    # per object: a resume that re-plans only the objects with unfinished units plans them the same
+    cup_only, _ = plan_units(cfg.model_copy(update={"objects": ["cup"]}), lambda o, t: "", lambda o, t: options[t])
+    assert cup_only == [u for u in units if u.object == "cup"]
     random_parts, _ = plan_units(_cfg(objects=["mug"], types=list(options), balance_parts=False),
                                  lambda o, t: "", lambda o, t: options[t])
     assert all(u.part is None for u in random_parts)
@@ -140,6 +143,7 @@ def test_rerun_skips_finished_units(generated):
     out, run = generated
     again = run_generate(out, _cfg())
     assert again.units_done == 0 and again.units_skipped_existing == run.units_done
+    assert "plan" in run.seconds and "plan" not in again.seconds  # nothing left to plan
     with pytest.raises(Exception, match="differs"):
         run_generate(out, _cfg(per_type=3))
 
