@@ -7,6 +7,10 @@ loses against the first, the same for the affordance match of all grasps, how ma
 (e.g. the ones a physics settle changed), the palm-opposition types' palm contact, realised fingers and success,
 and the realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained,
 M lost" figures come from.
+
+``--by-part`` adds, for each dataset, per (object, intended part): the grasps planned on it, the share of them
+whose vote went to it and the votes it got (``--by-part OBJECT``: that object, per part and grasp type). Parts
+planned differently (``--part-plan``) are compared this way, not by grasp id.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ def main() -> None:
     ap.add_argument("second")
     ap.add_argument("--sim", default="mujoco")
     ap.add_argument("--protocol", default="fc")
+    ap.add_argument("--by-part", nargs="?", const="", default=None, metavar="OBJECT")
     a = ap.parse_args()
     A, B = _load(a.first, a.sim, a.protocol), _load(a.second, a.sim, a.protocol)
     ids = sorted(set(A) & set(B))
@@ -60,6 +65,28 @@ def main() -> None:
             fm = np.mean([bool(g["fingers_match"]) for g in kept])
             am = np.mean([bool(g["affordance_match"]) for g in kept])
             print(f"{name}: kept {len(kept)}, realised fingers {fm:.1%}, affordance {am:.1%}")
+    if a.by_part is not None:
+        for name, d in (("first", A), ("second", B)):
+            print(f"{name}: intended part -> grasps planned, realised, votes received"
+                  + (f" ({a.by_part}, by type)" if a.by_part else ""))
+            for line in _by_part(list(d.values()), a.by_part):
+                print("  " + line)
+
+
+def _by_part(grasps: list[dict], obj: str) -> list[str]:
+    rows = [g for g in grasps if not obj or g["object"] == obj]
+    keys = sorted({(g["object"], g["intended_part"]) for g in rows})
+    out = []
+    for o, p in keys:
+        on = [g for g in rows if g["object"] == o and g["intended_part"] == p]
+        votes = sum(g["object"] == o and g["affordance_vote"] == p for g in rows)
+        out.append(f"{o} {p}: {len(on)}, {np.mean([bool(g['affordance_match']) for g in on]):.0%}, {votes}")
+        if obj:
+            for t in sorted({g["feix_id"] for g in on}):
+                tg = [g for g in on if g["feix_id"] == t]
+                out.append(f"    type {t} {tg[0]['feix_name']}: {len(tg)}, "
+                           f"{np.mean([bool(g['affordance_match']) for g in tg]):.0%}")
+    return out
 
 
 if __name__ == "__main__":
