@@ -28,6 +28,9 @@ moved away from the body loses more stability than it gains in affordance (docs/
 Exposure: a pair is dropped when either contact lies deeper than ``exposure_m`` inside the object's convex hull
 along every free direction near its normal (the inner wall or bottom of a mug, the body behind a handle: no room
 for a finger; see :func:`_exposed`), unless no pair is left.
+Edges: for pad and side opposition, pairs with a contact within ``edge_clear_m`` of a sharp convex edge
+(``ObjectAsset.crease_points``: a box's edges, a rim's corners, where the contact normal is undefined) are
+dropped while at least ``n`` others are valid (else the ``n`` farthest from the edges are kept).
 """
 
 from __future__ import annotations
@@ -45,7 +48,8 @@ from .types import GraspConfiguration, PrimaryContacts
 if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
-__all__ = ["ContactSamplerConfig", "sample_primary_contacts", "NoContactsError"]
+__all__ = ["ContactSamplerConfig", "sample_primary_contacts", "NoContactsError", "part_clearance",
+           "crease_clearance"]
 
 
 class NoContactsError(DataGenError):
@@ -69,6 +73,10 @@ class ContactSamplerConfig(BaseModel):
                               "farthest from the object's other parts, kept for the centre-of-mass ranking (1: no "
                               "preference)")
     clear_keep_palm: float = Field(1.0, gt=0, le=1, description="the same for palm opposition")
+    edge_clear_m: float = Field(0.004, ge=0, description="pad and side opposition: valid pairs whose contacts both "
+                                "lie at least this far from the object's sharp convex edges "
+                                "(ObjectAsset.crease_points) are kept, the others dropped while at least n remain "
+                                "(0: no preference; palm types keep every pair, a wrap holds a box by its edges)")
 
 
 def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.ndarray:
@@ -133,6 +141,26 @@ def part_clearance(asset: "ObjectAsset", part: str, points: np.ndarray, n_sample
     return tree.query(np.asarray(points, float))[0]
 
 
+_CREASE_TREES: dict = {}
+
+
+def crease_clearance(asset: "ObjectAsset", points: np.ndarray) -> np.ndarray:
+    """(P,) metres from each point (object frame) to the nearest of the object's crease points (inf when it has
+    none). The tree is cached per geometry."""
+    from scipy.spatial import cKDTree
+
+    key = asset.mesh_hash
+    if key not in _CREASE_TREES:
+        c = asset.crease_points()
+        if len(_CREASE_TREES) > 64:
+            _CREASE_TREES.clear()
+        _CREASE_TREES[key] = cKDTree(c) if len(c) else None
+    tree = _CREASE_TREES[key]
+    if tree is None:
+        return np.full(len(points), np.inf)
+    return tree.query(np.asarray(points, float))[0]
+
+
 def _round(asset: "ObjectAsset", part: str, m: int, lo: float, hi: float, cone: float,
            rng: np.random.Generator, com: np.ndarray | None = None, com_aim: float = 0.0,
            com_cone: float = 0.0, exposure: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -173,7 +201,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
                             oversample: int = 8, dfc_threshold: float = 0.1, max_rounds: int = 4,
                             cone_deg: float = 15.0, com_aim: float = 0.5, com_cone_deg: float = 35.0,
                             com_keep: float = 0.25, min_rays: int = 256, exposure_m: float = 0.025,
-                            clear_keep: float = 0.5, clear_keep_palm: float = 1.0,
+                            clear_keep: float = 0.5, clear_keep_palm: float = 1.0, edge_clear_m: float = 0.004,
                             separation: tuple[float, float] | None = None,
                             dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"
                             ) -> PrimaryContacts:
@@ -184,7 +212,7 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     ContactSamplerConfig(oversample=oversample, dfc_threshold=dfc_threshold, max_rounds=max_rounds,
                          cone_deg=cone_deg, com_aim=com_aim, com_cone_deg=com_cone_deg, com_keep=com_keep,
                          min_rays=min_rays, exposure_m=exposure_m, clear_keep=clear_keep,
-                         clear_keep_palm=clear_keep_palm)
+                         clear_keep_palm=clear_keep_palm, edge_clear_m=edge_clear_m)
     if n < 1:
         raise ValueError(f"n must be >= 1, got {n}")
     lo, hi = separation or config.extra.get("separation_m", (1e-3, 0.2))
@@ -219,6 +247,11 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     size = float(np.linalg.norm(np.ptp(pv, axis=0))) or 1.0
     com_score = d_com / size
     n_valid = len(valid)  # for the stats: before the clearance preference
+    edge = None
+    if edge_clear_m > 0 and len(valid) > n and config.opposition != "palm":
+        edge = crease_clearance(asset, P.reshape(-1, 3)).reshape(-1, 2).min(1)
+        smooth = valid[edge[valid] >= edge_clear_m]
+        valid = smooth if len(smooth) >= n else np.sort(valid[np.argsort(-edge[valid], kind="stable")[:n]])
     clearance = None
     if config.opposition == "palm":
         clear_keep = clear_keep_palm
@@ -242,6 +275,8 @@ def sample_primary_contacts(asset: "ObjectAsset", config: GraspConfiguration, n:
     out.stats = {"candidates": float(len(E)), "valid": float(n_valid), "rounds": float(rounds),
                  "seeds": float(seeds), "acceptance": float(n_valid / max(len(E), 1)),
                  "com_line_mm": float(1000 * d_com[idx].mean())}
+    if edge is not None:
+        out.stats["edge_clearance_mm"] = float(1000 * np.minimum(edge[idx], 1.0).mean())
     if clearance is not None:
         out.stats["clearance_mm"] = float(1000 * clearance[idx].mean())
     return out

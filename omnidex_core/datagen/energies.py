@@ -44,8 +44,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.sdf import SDFGrid
 
 __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTerms", "region_point_index",
-           "region_contacts", "contact_alignment", "dfc", "penetration_hand_into_object",
-           "penetration_object_into_hand", "off_part_contact", "self_penetration", "joint_limits", "hand_keypoints",
+           "region_contacts", "contact_alignment", "edge_contact", "edge_candidates", "dfc",
+           "penetration_hand_into_object", "penetration_object_into_hand", "hand_object_depth", "off_part_contact",
+           "self_penetration", "joint_limits", "hand_keypoints",
            "keypoint_self_penetration", "dexgraspnet_energy", "weighted_sum", "object_sdf", "wrench_balance",
            "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links", "palm_touch",
            "finger_touch", "finger_candidates", "finger_gaps",
@@ -71,6 +72,13 @@ class EnergyWeights(BaseModel):
                           "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the "
                           "README's 15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of "
                           "affordance match and 24 % less throughput; docs/datagen.md)")
+    edge: float = Field(300.0, ge=0, description="pad and side types only: sum over the designated links touching the "
+                        "object (within 2 mm) of relu(edge_radius - distance from the link's point nearest the "
+                        "object to the object's convex creases) (m), so precision contacts stay off sharp edges, "
+                        "where the contact normal is undefined (energies.edge_contact; a wrap holds a box by its "
+                        "edges, so palm types are left out). Session 11, 5-object run: side types' fc 25.9 -> 33.9 "
+                        "%, pad types unchanged; on palm types it cost 4 points (docs/datagen.md)")
+    edge_radius: float = Field(0.004, gt=0, description="m, the edge term's clearance from a crease")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
     spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
@@ -221,6 +229,45 @@ def contact_alignment(state: "HandState", region_index: tuple[Tensor, Tensor], t
     return AlignmentTerms(align, touch, normal, c, n_obj, d)
 
 
+@torch.no_grad()
+def edge_candidates(state: "HandState", sdf: "SDFGrid", links: Tensor, creases: Tensor, k: int = 16
+                    ) -> dict[str, Tensor]:
+    """What the edge term measures at this pose: per link in ``links`` (L,) bool its surface sample nearest the
+    object ({"edge": (B, L') indices into the hand's surface samples, "edge_gap": (B, L') their signed distances})
+    and the ``k`` crease points nearest each ({"edge_creases": (B, L', k) indices into ``creases``}), L' =
+    links.sum(). Needs ``with_surface=True``; chosen by the optimiser every few steps (the hand moves well under a
+    millimetre per step)."""
+    ids = links.nonzero()[:, 0]
+    sel = links[state.surface_link].nonzero()[:, 0]  # (P',) samples on those links
+    d = sdf.distance(state.surface_points[:, sel], exact_outside=False)  # (B, P')
+    member = state.surface_link[sel][None] == ids[:, None]  # (L', P')
+    j = torch.where(member[None], d[:, None], torch.full_like(d[:, None], float("inf"))).argmin(-1)  # (B, L')
+    idx = sel[j]
+    out = {"edge": idx, "edge_gap": d.gather(1, j)}
+    if len(creases):
+        p = state.surface_points.gather(1, idx[..., None].expand(-1, -1, 3))
+        out["edge_creases"] = torch.cdist(p, creases[None].expand(len(p), -1, -1)).topk(
+            min(k, len(creases)), dim=-1, largest=False).indices
+    return out
+
+
+def edge_contact(state: "HandState", creases: Tensor, radius: float, candidates: dict[str, Tensor],
+                 reach: float = 0.002) -> Tensor:
+    """Designated links touching the object near sharp convex edges: sum over the links of relu(radius - distance
+    from the link's point nearest the object to the nearest crease point) -> (B,) metres, counting the links
+    within ``reach`` of the surface; ``candidates``: :func:`edge_candidates`, ``creases`` (E, 3)
+    (``ObjectAsset.crease_points``). On an edge the contact normal is not defined: the optimiser's SDF normal there
+    is rounded (the direction to the edge) while a simulator's contact takes a face's normal, so contacts that
+    balance in the model push the object away."""
+    idx = candidates["edge"]
+    if not len(creases) or not idx.shape[1]:
+        return state.q.new_zeros(state.q.shape[0])
+    p = state.surface_points.gather(1, idx[..., None].expand(-1, -1, 3))  # (B, L', 3)
+    e = creases[candidates["edge_creases"]]  # (B, L', k, 3)
+    d = (p[:, :, None] - e).norm(dim=-1).amin(-1)
+    return (torch.relu(radius - d) * (candidates["edge_gap"] < reach).to(d.dtype)).sum(-1)
+
+
 def dfc(points: Tensor, object_normals: Tensor, center: Tensor | None = None) -> Tensor:
     """DFC energy (B,) of contact points (B, K, 3) with the object's outward normals there (B, K, 3)."""
     return dfc_energy(points, object_normals, center)
@@ -333,6 +380,18 @@ def penetration_object_into_hand(state: "HandState", hand: "HandModel", object_p
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(margin - hand.signed_distance(state, pts))
     return depth.amax(-1) if reduce == "max" else depth.sum(-1)
+
+
+def hand_object_depth(state: "HandState", hand: "HandModel", sdf: "SDFGrid", object_points: Tensor | None = None,
+                      k: int | None = 512) -> Tensor:
+    """Deepest interpenetration of hand and object either way round -> (B,) metres: the hand's surface samples
+    inside the object (SDF) and, with ``object_points`` (N, 3), the object samples inside the hand's collision
+    geometry (the k nearest its self-collision spheres measured exactly). The second catches a thin part (a rim, a
+    handle) entering a link between the hand's samples, as a simulator sees it. Needs ``with_surface=True``."""
+    d = penetration_hand_into_object(state, sdf, reduce="max")
+    if object_points is not None and len(object_points):
+        d = torch.maximum(d, penetration_object_into_hand(state, hand, object_points, reduce="max", k=k))
+    return d
 
 
 def designated_links(hand: "HandModel", regions: Sequence[int]) -> Tensor:

@@ -29,9 +29,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
-                       finger_candidates, finger_gaps, finger_touch, joint_limits, nearest_by_spheres,
-                       off_part_contact, palm_touch, penetration_hand_into_object, penetration_object_into_hand,
-                       region_point_index, self_penetration, vote_held_links, vote_margin, wrench_balance)
+                       edge_contact, finger_candidates, finger_gaps, finger_touch, joint_limits, edge_candidates,
+                       nearest_by_spheres, off_part_contact, palm_touch, penetration_hand_into_object,
+                       penetration_object_into_hand, region_point_index, self_penetration, vote_held_links, vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -90,29 +90,33 @@ class OptimConfig(BaseModel):
 
 
 class ObjectGeometry:
-    """What the energies need of an object: its SDF grid and surface samples (torch, object frame)."""
+    """What the energies need of an object: its SDF grid, surface samples and sharp convex edges (torch, object
+    frame)."""
 
     def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor,
                  labels: torch.Tensor | None = None, part_names: tuple[str, ...] = (),
-                 com: torch.Tensor | None = None):
+                 com: torch.Tensor | None = None, creases: torch.Tensor | None = None):
         self.sdf = sdf
         self.points = points  # (N, 3)
         self.normals = normals  # (N, 3)
         self.labels = labels  # (N,) long part index of each sample (asset.part_names order), None = unknown
         self.part_names = tuple(part_names)
         self.com = com if com is not None else torch.zeros(3, dtype=points.dtype, device=points.device)  # (3,)
+        # (E, 3) points along the convex creases (ObjectAsset.crease_points), for the edge term
+        self.creases = creases if creases is not None else points.new_zeros((0, 3))
 
 
 def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, resolution: int = 96,
                     dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu") -> ObjectGeometry:
-    """SDF grid (``asset.sdf``, cached) and ``n_points`` surface samples of an object."""
+    """SDF grid (``asset.sdf``, cached), ``n_points`` surface samples and the crease points of an object."""
     s = asset.sample_surface(max(n_points, 1), seed=seed)
     pts = torch.as_tensor(s.points, dtype=dtype, device=device)[:n_points]
     nrm = torch.as_tensor(s.normals, dtype=dtype, device=device)[:n_points]
     lab = torch.as_tensor(s.labels, dtype=torch.long, device=device)[:n_points]
     com = torch.as_tensor(asset.center_mass, dtype=dtype, device=device)
+    creases = torch.as_tensor(asset.crease_points(), dtype=dtype, device=device)
     return ObjectGeometry(asset.sdf(resolution=resolution, device=device), pts, nrm, lab, tuple(asset.part_names),
-                          com)
+                          com, creases)
 
 
 def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
@@ -150,6 +154,12 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         if w.resist:
             terms["resist"] = disturbance_resistance(al.contacts.points, al.object_normals, geom.com, w.wrench_mu,
                                                      warm)
+    if _edge_term_on(w, geom, init):
+        if st.surface_points is None:
+            st = hand.forward(wrist_pos, wrist_rot, q, with_surface=True)
+        ec = candidates if candidates and "edge" in candidates else edge_candidates(
+            st, geom.sdf, designated_links(hand, init.target_regions), geom.creases)
+        terms["edge"] = edge_contact(st, geom.creases, w.edge_radius, ec)
     if w.pen:
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k, margin=w.margin)
     if w.pen_obj and len(geom.points):
@@ -200,21 +210,29 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
 def touch_candidates(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
                      q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
                      local_points: torch.Tensor | None = None, spen_k: int = 64) -> dict[str, torch.Tensor]:
-    """The samples the ``finger`` and ``spen_surface`` terms of :func:`grasp_energies` measure exactly at this
-    pose: {"finger": (B, F, k) indices into ``local_points`` (or ``geom.points``), "finger_active": (B, F) the
-    designated fingers that do not touch yet, "spen_surface": (B, k) indices of the hand's surface samples}, for
-    the terms that are on."""
+    """The samples the ``finger``, ``spen_surface`` and ``edge`` terms of :func:`grasp_energies` measure exactly at
+    this pose: {"finger": (B, F, k) indices into ``local_points`` (or ``geom.points``), "finger_active": (B, F) the
+    designated fingers that do not touch yet, "spen_surface": (B, k) indices of the hand's surface samples, "edge",
+    "edge_gap", "edge_creases": :func:`energies.edge_candidates`}, for the terms that are on."""
     out: dict[str, torch.Tensor] = {}
-    if not (_finger_term_on(weights, init) or weights.spen_surface):
+    edge = _edge_term_on(weights, geom, init)
+    if not (_finger_term_on(weights, init) or weights.spen_surface or edge):
         return out
-    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=bool(weights.spen_surface))
+    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=bool(weights.spen_surface or edge))
     if _finger_term_on(weights, init) and len(geom.points):
         pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
         out["finger"] = finger_candidates(st, hand, pts, init.config.active_fingers)
         out["finger_active"] = finger_gaps(st, hand, pts, init.config.active_fingers, out["finger"]) > weights.margin
     if weights.spen_surface:
         out["spen_surface"] = hand.self_contact_candidates(st, spen_k)
+    if edge:
+        out.update(edge_candidates(st, geom.sdf, designated_links(hand, init.target_regions), geom.creases))
     return out
+
+
+def _edge_term_on(w: EnergyWeights, geom: ObjectGeometry, init: InitialPoses) -> bool:
+    """Whether the ``edge`` term applies: pad and side types on an object with creases."""
+    return bool(w.edge and len(geom.creases) and len(init.target_regions) and init.config.opposition != "palm")
 
 
 def _finger_term_on(w: EnergyWeights, init: InitialPoses) -> bool:
@@ -314,7 +332,8 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
               for v in (False, True) for sp in (False, True)}
     vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
     vote = None
-    use_touch = _finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)  # candidates: every few steps
+    use_touch = (_finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)
+                 or _edge_term_on(cfg.weights, geom, init))  # candidates: every few steps
     cand: dict[str, torch.Tensor] | None = None
 
     @torch.no_grad()

@@ -12,8 +12,9 @@
   ``squeeze_mode="depth"``: the contacts pushed ``squeeze_depth`` into the object along the normal by one
   damped-least-squares step, ``dq = J^T (J J^T + lambda I)^-1 dx`` (unbalanced forces can push light objects away).
 * pregrasp: the contacts moved ``pregrasp_open`` out of the object along the normal by the same DLS step (fingers
-  opened) and the wrist backed off along the palm normal by ``backoff``; where that still touches the object or
-  makes fingers collide, the search opens the active fingers further towards the hand's "open" pose (1/4, 1/2,
+  opened) and the wrist backed off along the palm normal by ``backoff``; where that still touches the object (hand
+  samples inside the object, or object samples inside the hand's collision geometry: ``energies.hand_object_depth``)
+  or makes fingers collide, the search opens the active fingers further towards the hand's "open" pose (1/4, 1/2,
   all the way) and backs off in steps of ``backoff`` up to ``max_backoff``, keeping the first clear candidate.
 
 qpos layout (the benchmark's): wrist xyz, wrist quaternion wxyz, joints in ``hand.joint_names`` order.
@@ -26,7 +27,7 @@ from typing import TYPE_CHECKING, Literal
 import torch
 from pydantic import BaseModel, ConfigDict, Field
 
-from .energies import object_sdf, penetration_hand_into_object, region_contacts, region_point_index
+from .energies import hand_object_depth, nearest_by_spheres, object_sdf, region_contacts, region_point_index
 from .types import GraspBatch, OptimResult
 from .wrench import cone_balanced_forces
 
@@ -58,6 +59,13 @@ class StatesConfig(BaseModel):
                                            "grasp path (fractions) that must not penetrate deeper than the grasp")
     path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
+    object_points: int = Field(8192, ge=0, description="pregrasp search: object surface samples checked against "
+                               "the hand's collision geometry (object-into-hand penetration, which the hand's "
+                               "surface samples miss where a thin part enters a link between them); 0 = off")
+    object_points_local: int = Field(2048, ge=1, description="of those, per grasp the ones nearest the hand at the "
+                                     "grasp state (by its self-collision spheres) that the search looks at")
+    object_points_k: int = Field(256, ge=1, description="of those, the ones nearest the hand's self-collision "
+                                 "spheres measured exactly at each candidate")
     touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
@@ -216,9 +224,20 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
         q_sq, q_pre = q.clone(), q.clone()
 
     # Pregrasp search: the smallest change (opening blended towards the open pose, then wrist back-off) whose
-    # hand is clear of the object (no deeper than the grasp, at most 0.1 mm) and adds no self-penetration.
+    # hand is clear of the object (no deeper than the grasp, at most 0.1 mm, either way round) and adds no
+    # self-penetration. Only the grasps still searching are evaluated.
+    obj_pts = None
+    if cfg.object_points:  # per grasp, the samples near its hand (the search moves it a few centimetres)
+        obj_pts = torch.as_tensor(asset.sample_surface(cfg.object_points, seed=0).points, dtype=q.dtype,
+                                  device=q.device)
+        obj_pts = obj_pts[nearest_by_spheres(st, obj_pts[None].expand(q.shape[0], -1, -1), cfg.object_points_local)]
+
+    def depth(p: torch.Tensor, rot: torch.Tensor, qq: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
+        local = None if obj_pts is None else obj_pts if rows is None else obj_pts[rows]
+        return hand_object_depth(hand.forward(p, rot, qq, with_surface=True), hand, sdf, local, cfg.object_points_k)
+
     spen_grasp = hand.self_penetration(st)
-    pen_grasp = penetration_hand_into_object(st, sdf, reduce="max")
+    pen_grasp = depth(pos, R, q)
     limit = torch.minimum(pen_grasp, torch.full_like(pen_grasp, 1e-4))
     q_open = hand.pose("open") if "open" in hand.meta.pose_names else q_pre[0]
     q_open = torch.where(active, q_open, q[0])  # only active joints open
@@ -229,26 +248,26 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     backs = [cfg.backoff * k for k in range(1, int(cfg.max_backoff / cfg.backoff) + 1)] if cfg.backoff > 0 else [0.0]
     found = torch.zeros(B, dtype=torch.bool, device=q.device)
     for blend in cfg.open_blends:
-        cand_q = hand.clamp(q_pre + blend * (q_open - q_pre))
-        cand_q = torch.where(active, cand_q, q)
-        spen_ok = hand.self_penetration(hand.forward(pos, R, cand_q, with_surface=False)) <= spen_grasp + 1e-4
+        cand_q_all = torch.where(active, hand.clamp(q_pre + blend * (q_open - q_pre)), q)
+        spen_ok_all = hand.self_penetration(hand.forward(pos, R, cand_q_all, with_surface=False)) \
+            <= spen_grasp + 1e-4
         for back in backs:
-            cand_pos = pos - back * normal
-            pen = penetration_hand_into_object(hand.forward(cand_pos, R, cand_q, with_surface=True), sdf,
-                                               reduce="max")
+            i = (~found).nonzero()[:, 0]
+            p_i, R_i, q_i, c_q = pos[i], R[i], q[i], cand_q_all[i]
+            cand_pos = p_i - back * normal[i]
+            pen = depth(cand_pos, R_i, c_q, i)
             # the validator moves linearly from pregrasp to grasp: the path must not sweep through the object
             path = torch.zeros_like(pen)
             for t in cfg.path_checks:
-                st_t = hand.forward(cand_pos + t * (pos - cand_pos), R, cand_q + t * (q - cand_q), with_surface=True)
-                path = torch.maximum(path, penetration_hand_into_object(st_t, sdf, reduce="max"))
-            ok = spen_ok & (pen <= limit) & (path <= torch.clamp(pen_grasp, min=1e-4) + cfg.path_tolerance) & ~found
+                path = torch.maximum(path, depth(cand_pos + t * (p_i - cand_pos), R_i, c_q + t * (q_i - c_q), i))
+            ok = spen_ok_all[i] & (pen <= limit[i]) & (path <= torch.clamp(pen_grasp[i], min=1e-4)
+                                                        + cfg.path_tolerance)
             pen = torch.maximum(pen, path)
-            best_pos[ok], best_q[ok] = cand_pos[ok], cand_q[ok]
-            found |= ok
             # fallback for grasps where nothing is clear: the least penetrating candidate
-            worse = ~found & (pen < best_cost)
-            best_cost = torch.where(worse, pen, best_cost)
-            best_pos[worse], best_q[worse] = cand_pos[worse], cand_q[worse]
+            take = ok | (pen < best_cost[i])
+            best_cost[i] = torch.where(take, pen, best_cost[i])
+            best_pos[i[take]], best_q[i[take]] = cand_pos[take], c_q[take]
+            found[i[ok]] = True
             if found.all():
                 break
         if found.all():

@@ -207,6 +207,21 @@ class ObjectAsset(BaseModel):
         """The faces of one part as an (open) mesh."""
         return self.mesh.submesh([np.nonzero(self.part_face_mask(name))[0]], append=True)
 
+    def crease_points(self, angle_deg: float = 30.0, spacing: float = 0.001) -> np.ndarray:
+        """``(E, 3)`` points at most ``spacing`` apart along the mesh's convex edges whose faces meet at more than
+        ``angle_deg`` (a box's edges, a rim's corners): where a contact's normal is not defined, so a finger
+        pressing there is pushed one way in the optimiser's model and another in a simulator's. Empty if none."""
+        m = self.mesh
+        sharp = (m.face_adjacency_angles > np.radians(angle_deg)) & m.face_adjacency_convex
+        edges = m.face_adjacency_edges[sharp]
+        if not len(edges):
+            return np.zeros((0, 3))
+        a, b = m.vertices[edges[:, 0]], m.vertices[edges[:, 1]]
+        n = np.maximum(1, np.ceil(np.linalg.norm(b - a, axis=1) / spacing).astype(int))
+        seg = np.repeat(np.arange(len(edges)), n + 1)
+        t = np.concatenate([np.linspace(0.0, 1.0, k + 1) for k in n])[:, None]
+        return np.unique(np.round(a[seg] + t * (b[seg] - a[seg]), 6), axis=0)
+
     def face_affordances(self) -> np.ndarray:
         """``(F,)`` object array of ``Affordance`` per face (the paper's affordance label map M_a)."""
         table = np.array([p.affordance for p in self.parts], dtype=object)

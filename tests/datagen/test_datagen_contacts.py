@@ -86,3 +86,22 @@ def test_clear_keep_moves_contacts_away_from_the_other_parts():
     s = asset.sample_surface(64, seed=0)
     body = s.points[s.labels == asset.part_index("body")]
     assert part_clearance(asset, "handle", body).max() < 0.01
+
+
+def test_edge_clearance_keeps_contacts_off_sharp_edges():
+    from omnidex_core.datagen.contacts import crease_clearance
+
+    asset = obj("box_000")  # a Precision Disk on its lid, a 2.5 cm band between two sharp edges
+    cfg = f_config(12, hand("leap"), asset, np.random.default_rng(0), part="lid")
+
+    def clearance(**kw):
+        pc = sample_primary_contacts(asset, cfg, 16, np.random.default_rng(1), **kw)
+        return crease_clearance(asset, pc.points.reshape(-1, 3).numpy())
+
+    assert clearance(edge_clear_m=0.006).min() >= 0.006
+    assert clearance(edge_clear_m=0.0).min() < 0.006  # without the preference some pairs lie nearer an edge
+    # too few pairs that far from every edge: the farthest are kept instead of failing
+    assert clearance(edge_clear_m=0.2).min() > clearance(edge_clear_m=0.0).min()
+    # the crease points run along the sharp edges: a box's corners are on them
+    box = obj("box_000")
+    assert crease_clearance(box, np.asarray(box.mesh.vertices)).max() < 1e-6

@@ -63,7 +63,7 @@ def test_energies_and_gradients_are_finite(leap, box, geom):
     q = init.q.clone().requires_grad_(True)
     weights = EnergyWeights(resist=10.0, off_part=100.0, vote=1.0)  # every term on, the optional ones included
     terms = grasp_energies(leap, geom, pos, init.wrist_rot, q, init, weights, pen_k=128, pen_obj_k=32)
-    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "pen",
+    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "edge", "pen",
                           "pen_obj", "spen", "joints"}
     assert set(grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights())) == \
         set(terms) - {"resist", "off_part"}  # off by default (the vote term is on)
@@ -238,3 +238,64 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
     bad.annotation.datagen.weights = {"finger": -1.0}
     with pytest.raises(DataGenError, match="'odd'.*datagen.weights.*finger.*greater than or equal to 0"):
         optim_config({}, bad)
+
+
+def test_hand_object_depth_catches_a_thin_part_inside_a_link_as_mujoco_does(leap):
+    """A 2 mm rod lying 1-3 mm under the palm's surface: no hand sample is inside it, so the hand-into-object
+    depth is 0, but its samples are inside the palm; the two-way depth reports what MuJoCo's contact reports."""
+    import numpy as np
+    import trimesh
+
+    from omnidex_core.datagen.energies import hand_object_depth
+    from omnidex_core.objects.asset import ObjectAsset, PartInfo
+    from omnidex_core.plugins import registry
+    from omnidex_core.sim import FCProtocol, SimScene
+    from omnidex_core.sim.types import HandPose
+
+    q = leap.pose("open")[None]
+    st = leap.forward(None, None, q, with_surface=True)
+    center, normal, approach = (v[0] for v in leap.palm_frame(st))
+    t = torch.linspace(-0.03, 0.03, 601)
+    d = leap.signed_distance(st, (center + t[:, None] * normal)[None])[0]
+    outside = (t > 0) & (d > 0)
+    t_surface = float(t[outside.nonzero()[0, 0]])  # where the palm's surface is, along its normal
+    axis = torch.linalg.cross(normal, approach)
+    frame = torch.stack([axis, approach, normal], 1).double().numpy()  # rod along axis, thin along the normal
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = frame, (center + (t_surface - 0.002) * normal).double().numpy()
+    rod = trimesh.creation.box(extents=(0.04, 0.002, 0.002), transform=T)
+    asset = ObjectAsset(name="rod", category="rod", vertices=rod.vertices, faces=rod.faces,
+                        face_labels=np.zeros(len(rod.faces), dtype=np.int64),
+                        parts=(PartInfo(name="body", affordance="WrapGrasp"),), mass=0.1, source="test")
+    pts = torch.as_tensor(asset.sample_surface(2048, seed=0).points, dtype=torch.float32)
+    sdf = asset.sdf()
+    assert penetration_hand_into_object(st, sdf, reduce="max").item() == 0.0
+    depth = hand_object_depth(st, leap, sdf, pts).item()
+    assert depth > 0.0025
+    backend = registry().create("sims", "mujoco")
+    backend.load(SimScene(leap, "rod", [rod], FCProtocol().physics))
+    backend.reset(HandPose(np.zeros(3), np.array([1.0, 0, 0, 0]), q[0].numpy()))
+    assert abs(backend.penetration().hand_object - depth) < 0.0005
+
+
+def test_the_edge_term_moves_touching_links_off_sharp_edges(leap, box):
+    """A pinch aimed 4 mm from the box's edge: with the edge term every designated link that touches the box does
+    so at least (about) its radius from the box's creases; without it some touch nearer."""
+    from omnidex_core.datagen.energies import designated_links, edge_candidates
+    from omnidex_core.datagen.optimize import OptimConfig, optimise
+
+    init = pinch_init(leap, box, [0, 0.021, 0.0], [-1, 0, 0], [0, 0, -1], batch=6, noise=0.004, seed=1)
+    geom = object_geometry(box)
+    assert len(geom.creases) > 0
+    links = designated_links(leap, init.target_regions)
+
+    def crease_distance(weight):
+        res = optimise(leap, box, init, OptimConfig(steps=150, weights=EnergyWeights(edge=weight)), geom)
+        st = leap.forward(res.wrist_pos, res.wrist_rot, res.q, with_surface=True)
+        c = edge_candidates(st, geom.sdf, links, geom.creases)
+        p = st.surface_points.gather(1, c["edge"][..., None].expand(-1, -1, 3))  # each link's touching point
+        d = torch.cdist(p, geom.creases[None].expand(len(p), -1, -1)).amin(-1)
+        return d[c["edge_gap"] < 0.002]
+
+    assert crease_distance(0.0).min() < 0.003
+    assert crease_distance(1000.0).min() > 0.0035

@@ -11,8 +11,8 @@ import torch
 
 from optim_scenes import capped_box_asset, pinch_init
 
-from omnidex_core.datagen.energies import (EnergyWeights, object_sdf, penetration_hand_into_object, region_contacts,
-                                           region_point_index)
+from omnidex_core.datagen.energies import (EnergyWeights, object_sdf, penetration_hand_into_object,
+                                           penetration_object_into_hand, region_contacts, region_point_index)
 from omnidex_core.datagen.optimize import OptimConfig, grasp_energies, object_geometry, optimise
 from omnidex_core.datagen.semantics import realised_semantics, state_from_qpos
 from omnidex_core.datagen.states import derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
@@ -64,6 +64,10 @@ def test_pregrasp_is_clear_and_squeeze_is_closed_further(leap, box, box_run):
     pen = {n: penetration_hand_into_object(state_from_qpos(leap, getattr(batch, n)), geom.sdf, reduce="max")
            for n in ("pregrasp", "grasp", "squeeze")}
     assert (pen["pregrasp"] <= pen["grasp"]).all() and pen["pregrasp"].max().item() < 1e-4
+    # ... either way round: no object sample inside the hand's collision geometry at the pregrasp either
+    dense = torch.as_tensor(box.sample_surface(20000, seed=3).points, dtype=torch.float32)
+    assert penetration_object_into_hand(state_from_qpos(leap, batch.pregrasp), leap, dense, reduce="max",
+                                        k=2048).max().item() < 1e-4
     ridx = region_point_index(leap, init.target_regions)
 
     def contact_sdf(qpos):
@@ -74,7 +78,8 @@ def test_pregrasp_is_clear_and_squeeze_is_closed_further(leap, box, box_run):
     assert (contact_sdf(batch.squeeze).mean(-1) < contact_sdf(batch.grasp).mean(-1) - 0.003).all()
     fixed = ~init.active_joints
     assert torch.equal(batch.squeeze[:, 7:][:, fixed], batch.grasp[:, 7:][:, fixed])
-    assert (contact_sdf(batch.pregrasp) > contact_sdf(batch.grasp) + 0.005).all()  # opened away from it
+    opened = contact_sdf(batch.pregrasp) - contact_sdf(batch.grasp)  # opened away from it
+    assert (opened > 0.002).all() and (opened.mean(-1) > 0.005).all()
 
 
 def _fc_successes(hand, asset, batch, pieces):

@@ -127,3 +127,24 @@ def test_surface_sampling_on_part(mug):
 def test_scaled_keeps_density(mug):
     big = mug.scaled(2.0)
     assert big.scale == 2.0 and np.isclose(big.density, mug.density) and np.isclose(big.mass, 8 * mug.mass)
+
+
+def test_crease_points_follow_sharp_convex_edges_only():
+    import trimesh
+
+    from omnidex_core.objects.asset import ObjectAsset, PartInfo
+
+    def asset(mesh):
+        return ObjectAsset(name="t", category="t", vertices=mesh.vertices, faces=mesh.faces,
+                           face_labels=np.zeros(len(mesh.faces), dtype=np.int64),
+                           parts=(PartInfo(name="body", affordance="WrapGrasp"),), mass=0.1, source="test")
+
+    box = asset(trimesh.creation.box(extents=(0.04, 0.05, 0.06)))
+    c = box.crease_points(spacing=0.001)
+    on_edge = (np.abs(np.abs(c) - [0.02, 0.025, 0.03]) < 1e-9).sum(1)
+    assert (on_edge >= 2).all()  # on two faces at once: an edge of the box
+    assert len(c) >= 4 * (40 + 50 + 60) - 8  # the 12 edges at 1 mm spacing (corners shared)
+    # a finely tessellated sphere has no crease; a cylinder's two rims are creases, its side is not
+    assert len(asset(trimesh.creation.icosphere(subdivisions=3, radius=0.03)).crease_points()) == 0
+    cyl = asset(trimesh.creation.cylinder(radius=0.02, height=0.05, sections=64)).crease_points()
+    assert np.allclose(np.abs(cyl[:, 2]), 0.025) and np.allclose(np.linalg.norm(cyl[:, :2], axis=1), 0.02, atol=2e-4)
