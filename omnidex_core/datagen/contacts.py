@@ -35,6 +35,7 @@ dropped while at least ``n`` others are valid (else the ``n`` farthest from the 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -120,45 +121,40 @@ def _exposed(asset: "ObjectAsset", points: np.ndarray, normals: np.ndarray, dept
     return reach <= depth
 
 
-_CLEARANCE_TREES: dict = {}
+_TREES: dict = {}
+
+
+def _distance_to(key: tuple, targets: Callable[[], np.ndarray], points: np.ndarray) -> np.ndarray:
+    """(P,) distance from each point to the nearest of the point set ``targets()`` (inf when it is empty); the
+    set's KD-tree is built once per ``key``."""
+    from scipy.spatial import cKDTree
+
+    if key not in _TREES:
+        t = targets()
+        if len(_TREES) > 64:
+            _TREES.clear()
+        _TREES[key] = cKDTree(t) if len(t) else None
+    tree = _TREES[key]
+    if tree is None:
+        return np.full(len(points), np.inf)
+    return tree.query(np.asarray(points, float))[0]
 
 
 def part_clearance(asset: "ObjectAsset", part: str, points: np.ndarray, n_samples: int = 4096) -> np.ndarray:
     """(P,) metres from each point (object frame) to the nearest of ``n_samples`` seeded surface samples of the
     object's parts other than ``part`` (inf when it has no other part). The tree is cached per geometry."""
-    from scipy.spatial import cKDTree
 
-    key = (asset.mesh_hash, tuple(asset.part_names), part, n_samples)
-    if key not in _CLEARANCE_TREES:
+    def other() -> np.ndarray:
         s = asset.sample_surface(n_samples, seed=0)
-        other = s.points[s.labels != asset.part_index(part)]
-        if len(_CLEARANCE_TREES) > 64:
-            _CLEARANCE_TREES.clear()
-        _CLEARANCE_TREES[key] = cKDTree(other) if len(other) else None
-    tree = _CLEARANCE_TREES[key]
-    if tree is None:
-        return np.full(len(points), np.inf)
-    return tree.query(np.asarray(points, float))[0]
+        return s.points[s.labels != asset.part_index(part)]
 
-
-_CREASE_TREES: dict = {}
+    return _distance_to(("parts", asset.mesh_hash, tuple(asset.part_names), part, n_samples), other, points)
 
 
 def crease_clearance(asset: "ObjectAsset", points: np.ndarray) -> np.ndarray:
     """(P,) metres from each point (object frame) to the nearest of the object's crease points (inf when it has
     none). The tree is cached per geometry."""
-    from scipy.spatial import cKDTree
-
-    key = asset.mesh_hash
-    if key not in _CREASE_TREES:
-        c = asset.crease_points()
-        if len(_CREASE_TREES) > 64:
-            _CREASE_TREES.clear()
-        _CREASE_TREES[key] = cKDTree(c) if len(c) else None
-    tree = _CREASE_TREES[key]
-    if tree is None:
-        return np.full(len(points), np.inf)
-    return tree.query(np.asarray(points, float))[0]
+    return _distance_to(("creases", asset.mesh_hash), asset.crease_points, points)
 
 
 def _round(asset: "ObjectAsset", part: str, m: int, lo: float, hi: float, cone: float,

@@ -157,8 +157,13 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     if _edge_term_on(w, geom, init):
         if st.surface_points is None:
             st = hand.forward(wrist_pos, wrist_rot, q, with_surface=True)
-        ec = candidates if candidates and "edge" in candidates else edge_candidates(
-            st, geom.sdf, designated_links(hand, init.target_regions), geom.creases)
+        if candidates and "edge" in candidates:
+            ec = candidates
+        else:  # chosen at this pose (the optimiser keeps them for a few steps: warm["edge_candidates"])
+            ec = edge_candidates(st, geom.sdf, designated if designated is not None
+                                 else designated_links(hand, init.target_regions), geom.creases)
+            if warm is not None:
+                warm["edge_candidates"] = ec
         terms["edge"] = edge_contact(st, geom.creases, w.edge_radius, ec)
     if w.pen:
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k, margin=w.margin)
@@ -210,23 +215,20 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
 def touch_candidates(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
                      q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
                      local_points: torch.Tensor | None = None, spen_k: int = 64) -> dict[str, torch.Tensor]:
-    """The samples the ``finger``, ``spen_surface`` and ``edge`` terms of :func:`grasp_energies` measure exactly at
-    this pose: {"finger": (B, F, k) indices into ``local_points`` (or ``geom.points``), "finger_active": (B, F) the
-    designated fingers that do not touch yet, "spen_surface": (B, k) indices of the hand's surface samples, "edge",
-    "edge_gap", "edge_creases": :func:`energies.edge_candidates`}, for the terms that are on."""
+    """The samples the ``finger`` and ``spen_surface`` terms of :func:`grasp_energies` measure exactly at this
+    pose: {"finger": (B, F, k) indices into ``local_points`` (or ``geom.points``), "finger_active": (B, F) the
+    designated fingers that do not touch yet, "spen_surface": (B, k) indices of the hand's surface samples}, for
+    the terms that are on. (The ``edge`` term's candidates come from :func:`grasp_energies` itself.)"""
     out: dict[str, torch.Tensor] = {}
-    edge = _edge_term_on(weights, geom, init)
-    if not (_finger_term_on(weights, init) or weights.spen_surface or edge):
+    if not (_finger_term_on(weights, init) or weights.spen_surface):
         return out
-    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=bool(weights.spen_surface or edge))
+    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=bool(weights.spen_surface))
     if _finger_term_on(weights, init) and len(geom.points):
         pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
         out["finger"] = finger_candidates(st, hand, pts, init.config.active_fingers)
         out["finger_active"] = finger_gaps(st, hand, pts, init.config.active_fingers, out["finger"]) > weights.margin
     if weights.spen_surface:
         out["spen_surface"] = hand.self_contact_candidates(st, spen_k)
-    if edge:
-        out.update(edge_candidates(st, geom.sdf, designated_links(hand, init.target_regions), geom.creases))
     return out
 
 
@@ -332,9 +334,10 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
               for v in (False, True) for sp in (False, True)}
     vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
     vote = None
-    use_touch = (_finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)
-                 or _edge_term_on(cfg.weights, geom, init))  # candidates: every few steps
+    use_touch = _finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)  # candidates: every few steps
     cand: dict[str, torch.Tensor] | None = None
+    use_edge = _edge_term_on(cfg.weights, geom, init)  # its candidates: from the step's own pose, every few steps
+    edge_cand: dict[str, torch.Tensor] | None = None
 
     @torch.no_grad()
     def nearest_to_hand(points: torch.Tensor, k: int) -> torch.Tensor:
@@ -363,9 +366,16 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
                           or (use_local and step % cfg.pen_obj_local_refresh == 0)):
             cand = touch_candidates(hand, geom, pos.detach(), rot.detach(), full_q(qa.detach()), init, weights,
                                     local, cfg.spen_surface_k)
+        step_cand = cand
+        edge_due = use_edge and (edge_cand is None or step == spen_from or step % cfg.pen_obj_rank_every == 0
+                                 or (use_local and step % cfg.pen_obj_local_refresh == 0))
+        if use_edge and not edge_due:
+            step_cand = {**(cand or {}), **edge_cand}
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm,
-                               designated=designated, vote_points=vote, candidates=cand)
+                               designated=designated, vote_points=vote, candidates=step_cand)
+        if edge_due:
+            edge_cand = warm.pop("edge_candidates")
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()
