@@ -25,10 +25,11 @@ def test_pinch_contact_lines_pass_near_the_centre_of_mass():
     # a two-finger pinch resists a push at the centre of mass only through torsional friction about its line
     leap, asset = hand("leap"), obj("screwdriver_001")
     cfg = f_config(9, leap, asset, np.random.default_rng(0), part="handle")
-    # clear_keep=1: the centre-of-mass ranking alone (the clearance preference would also move the pairs)
-    ranked = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), clear_keep=1.0)
+    # clear_keep=1, edge_clear_m=0: the centre-of-mass ranking alone (the clearance and edge preferences would
+    # also move the pairs; this handle is fluted, so the edge preference keeps only the pairs farthest from its ribs)
+    ranked = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), clear_keep=1.0, edge_clear_m=0.0)
     plain = sample_primary_contacts(asset, cfg, 32, np.random.default_rng(1), com_aim=0.0, com_keep=1.0,
-                                    clear_keep=1.0)
+                                    clear_keep=1.0, edge_clear_m=0.0)
     d_ranked = _com_line_distance(asset, ranked.points.double().numpy())
     d_plain = _com_line_distance(asset, plain.points.double().numpy())
     assert np.median(d_ranked) < 0.5 * np.median(d_plain)
