@@ -386,8 +386,9 @@ def hand_object_depth(state: "HandState", hand: "HandModel", sdf: "SDFGrid", obj
                       k: int | None = 512) -> Tensor:
     """Deepest interpenetration of hand and object either way round -> (B,) metres: the hand's surface samples
     inside the object (SDF) and, with ``object_points`` (N, 3) or (B, N, 3), the object samples inside the hand's
-    collision geometry (the k nearest its self-collision spheres measured exactly). The second catches a thin part (a rim, a
-    handle) entering a link between the hand's samples, as a simulator sees it. Needs ``with_surface=True``."""
+    collision geometry (the k nearest its self-collision spheres measured exactly). The second catches a thin part
+    (a rim, a handle) entering a link between the hand's samples, as a simulator sees it. Needs
+    ``with_surface=True``."""
     d = penetration_hand_into_object(state, sdf, reduce="max")
     if object_points is not None and len(object_points):
         d = torch.maximum(d, penetration_object_into_hand(state, hand, object_points, reduce="max", k=k))
