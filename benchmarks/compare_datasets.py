@@ -6,7 +6,8 @@ Prints, over the grasp ids both datasets hold: each one's success rate, how many
 loses against the first, the same for the affordance match of all grasps, how many stored grasp states differ
 (e.g. the ones a physics settle changed), per opposition (pad / side / palm) the realised fingers, affordance
 match, success and the simulator's hand-hand penetration at the grasp state (palm types: also palm contact),
-and the realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained,
+the grasps whose pregrasp the simulator finds inside the object (>= 0.5 mm) and how often they hold, and the
+realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained,
 M lost" figures come from.
 
 ``--by-part`` adds, for each dataset, per (object, intended part): the grasps planned on it, the share of them
@@ -23,15 +24,21 @@ import numpy as np
 from omnidex_core.dataset import GRASPS_TABLE, DatasetStore, validation_table
 
 
+PREGRASP_INSIDE_M = 5e-4
+
+
 def _load(path: str, sim: str, protocol: str) -> dict[str, dict]:
     store = DatasetStore.open(path)
     grasps = {g["grasp_id"]: g for g in store.read(GRASPS_TABLE).to_pylist()}
     val = store.read(validation_table(sim, protocol)).to_pydict()
-    hand_hand = val.get("pen_grasp_hand_hand_m", [None] * len(val["grasp_id"]))
-    for gid, ok, hh in zip(val["grasp_id"], val["success"], hand_hand):
+    none = [None] * len(val["grasp_id"])
+    hand_hand = val.get("pen_grasp_hand_hand_m", none)
+    pregrasp = val.get("pen_pregrasp_hand_object_m", none)
+    for gid, ok, hh, pre in zip(val["grasp_id"], val["success"], hand_hand, pregrasp):
         if gid in grasps:
             grasps[gid]["success"] = bool(ok)
             grasps[gid]["hand_hand_m"] = hh
+            grasps[gid]["pregrasp_depth_m"] = pre
     return {k: g for k, g in grasps.items() if "success" in g}
 
 
@@ -51,7 +58,8 @@ def main() -> None:
     sb = np.array([B[i]["success"] for i in ids])
     changed = sum(not np.allclose(A[i]["grasp_qpos"], B[i]["grasp_qpos"]) for i in ids)
     print(f"{len(ids)} shared grasps ({len(A)} / {len(B)} validated); stored grasp states differ for {changed}")
-    print(f"success: {sa.mean():.1%} -> {sb.mean():.1%}  ({int((~sa & sb).sum())} gained, {int((sa & ~sb).sum())} lost)")
+    print(f"success: {sa.mean():.1%} -> {sb.mean():.1%}  ({int((~sa & sb).sum())} gained, "
+          f"{int((sa & ~sb).sum())} lost)")
     fa = np.array([bool(A[i]["affordance_match"]) for i in ids])
     fb = np.array([bool(B[i]["affordance_match"]) for i in ids])
     print(f"affordance match (all grasps): {fa.mean():.1%} -> {fb.mean():.1%}  ({int((~fa & fb).sum())} gained, "
@@ -68,6 +76,13 @@ def main() -> None:
               f"{rate(B, 'fingers_match'):.1%}, affordance {rate(A, 'affordance_match'):.1%} -> "
               f"{rate(B, 'affordance_match'):.1%}, success {rate(A, 'success'):.1%} -> {rate(B, 'success'):.1%}, "
               f"hand-hand penetration at the grasp state {depth(A):.2f} -> {depth(B):.2f} mm (mean)")
+    for name, d in (("first", A), ("second", B)):  # the fc test starts at the pregrasp: inside the object there
+        inside = np.array([(d[i]["pregrasp_depth_m"] or 0.0) >= PREGRASP_INSIDE_M for i in ids])
+        ok = np.array([d[i]["success"] for i in ids])
+        if inside.any():
+            print(f"{name}: pregrasp inside the object (simulator depth >= {PREGRASP_INSIDE_M * 1e3:.1f} mm) "
+                  f"{int(inside.sum())} grasps ({inside.mean():.1%}), success {ok[inside].mean():.1%} "
+                  f"(the others {ok[~inside].mean():.1%})")
     for name, d, s in (("first", A, sa), ("second", B, sb)):
         kept = [d[i] for i, ok in zip(ids, s) if ok]
         if kept:

@@ -76,8 +76,9 @@ class EnergyWeights(BaseModel):
                         "object (within 2 mm) of relu(edge_radius - distance from the link's point nearest the "
                         "object to the object's convex creases) (m), so precision contacts stay off sharp edges, "
                         "where the contact normal is undefined (energies.edge_contact; a wrap holds a box by its "
-                        "edges, so palm types are left out). Session 11, 5-object run: side types' fc 25.9 -> 33.9 "
-                        "%, pad types unchanged; on palm types it cost 4 points (docs/datagen.md)")
+                        "edges, so palm types are left out). Session 11, with the AC-Sampler's edge_clear_m, on the "
+                        "README's 15-object LEAP run: side types' fc 21.2 -> 24.7 %, pad 34.8 -> 36.0 %; on palm "
+                        "types it cost 4 points in a 5-object run (docs/datagen.md)")
     edge_radius: float = Field(0.004, gt=0, description="m, the edge term's clearance from a crease")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")

@@ -29,9 +29,10 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
-                       edge_contact, finger_candidates, finger_gaps, finger_touch, joint_limits, edge_candidates,
+                       edge_candidates, edge_contact, finger_candidates, finger_gaps, finger_touch, joint_limits,
                        nearest_by_spheres, off_part_contact, palm_touch, penetration_hand_into_object,
-                       penetration_object_into_hand, region_point_index, self_penetration, vote_held_links, vote_margin, wrench_balance)
+                       penetration_object_into_hand, region_point_index, self_penetration, vote_held_links,
+                       vote_margin, wrench_balance)
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -133,7 +134,8 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     to test against the hand (default: all of ``geom.points``, ranked by ``pen_obj_k``); ``local_points``
     (B, m, 3): per-grasp candidates ranked by ``pen_obj_k`` instead of all of ``geom.points``; ``local_off``
     (B, m) bool: which of them lie off the target part (the ``off_part`` term; default from ``geom.labels``);
-    ``warm``: a dict the optimiser keeps across steps (warm start of the wrench terms' force solves);
+    ``warm``: a dict the optimiser keeps across steps (warm start of the wrench terms' force solves; where the
+    ``edge`` term's candidates are not given, the ones it chose at this pose are left in ``warm["edge_candidates"]``);
     ``designated``: :func:`energies.designated_links` of ``init.target_regions`` (computed here if None);
     ``vote_points``: (points (B, m, 3), part labels (B, m)) the vote term measures (default: the first
     ``OptimConfig.vote_points`` samples of ``geom``); ``candidates``: the samples the ``finger`` and ``spen_surface``
@@ -362,15 +364,15 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
                                          rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
         weights = phases[(voting or not use_vote, step >= spen_from)]
-        if use_touch and (cand is None or step == spen_from or step % cfg.pen_obj_rank_every == 0
-                          or (use_local and step % cfg.pen_obj_local_refresh == 0)):
+        # the exactly measured candidates are re-chosen every few steps (step 0 included) and when the set they
+        # are drawn from changes
+        refresh = (step % cfg.pen_obj_rank_every == 0 or step == spen_from
+                   or (use_local and step % cfg.pen_obj_local_refresh == 0))
+        if use_touch and refresh:
             cand = touch_candidates(hand, geom, pos.detach(), rot.detach(), full_q(qa.detach()), init, weights,
                                     local, cfg.spen_surface_k)
-        step_cand = cand
-        edge_due = use_edge and (edge_cand is None or step == spen_from or step % cfg.pen_obj_rank_every == 0
-                                 or (use_local and step % cfg.pen_obj_local_refresh == 0))
-        if use_edge and not edge_due:
-            step_cand = {**(cand or {}), **edge_cand}
+        edge_due = use_edge and refresh  # grasp_energies then chooses them at this pose (warm["edge_candidates"])
+        step_cand = {**(cand or {}), **edge_cand} if use_edge and not edge_due else cand
         terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm,
                                designated=designated, vote_points=vote, candidates=step_cand)

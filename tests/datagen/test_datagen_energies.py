@@ -9,7 +9,8 @@ import torch
 from optim_scenes import palm_at, pinch_init
 
 from omnidex_core.datagen.energies import (EnergyWeights, contact_alignment, dexgraspnet_energy,
-                                           finger_candidates, finger_gaps, finger_touch, joint_limits, palm_touch, penetration_hand_into_object, penetration_object_into_hand,
+                                           finger_candidates, finger_gaps, finger_touch, joint_limits, palm_touch,
+                                           penetration_hand_into_object, penetration_object_into_hand,
                                            region_point_index, self_penetration, weighted_sum)
 from omnidex_core.datagen.optimize import grasp_energies, object_geometry, touch_candidates
 
@@ -63,8 +64,8 @@ def test_energies_and_gradients_are_finite(leap, box, geom):
     q = init.q.clone().requires_grad_(True)
     weights = EnergyWeights(resist=10.0, off_part=100.0, vote=1.0)  # every term on, the optional ones included
     terms = grasp_energies(leap, geom, pos, init.wrist_rot, q, init, weights, pen_k=128, pen_obj_k=32)
-    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "edge", "pen",
-                          "pen_obj", "spen", "joints"}
+    assert set(terms) == {"align", "touch", "normal", "dfc", "wrench", "resist", "off_part", "vote", "edge",
+                          "pen", "pen_obj", "spen", "joints"}
     assert set(grasp_energies(leap, geom, pos, init.wrist_rot, q, init, EnergyWeights())) == \
         set(terms) - {"resist", "off_part"}  # off by default (the vote term is on)
     total = weighted_sum(terms, weights)
@@ -131,7 +132,8 @@ def test_palm_term_applies_to_palm_types_only(leap, box, geom):
 def test_finger_touch_is_the_gap_of_each_designated_finger(leap, geom):
     pts = geom.points[None]
     far = palm_at(leap, [0.0, 0.0, 0.3])
-    gaps = {f: leap.signed_distance(far, pts, links=leap.meta.finger_links[f]).amin().item() for f in ("index", "thumb")}
+    gaps = {f: leap.signed_distance(far, pts, links=leap.meta.finger_links[f]).amin().item()
+            for f in ("index", "thumb")}
     assert min(gaps.values()) > 0.15
     for f, gap in gaps.items():  # the nearest candidates by the spheres hold the exact nearest sample here
         assert finger_touch(far, leap, pts, [f], margin=0.001).item() == pytest.approx(gap - 0.001, abs=1e-6)
@@ -240,42 +242,79 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
         optim_config({}, bad)
 
 
-def test_hand_object_depth_catches_a_thin_part_inside_a_link_as_mujoco_does(leap):
-    """A 2 mm rod lying 1-3 mm under the palm's surface: no hand sample is inside it, so the hand-into-object
-    depth is 0, but its samples are inside the palm; the two-way depth reports what MuJoCo's contact reports."""
+def _rod_in_palm(hand, depth: float):
+    """The open hand at the origin and a 2 mm x 2 mm x 2 cm rod lying ``depth`` metres under its palm's surface,
+    along the palm (an ObjectAsset, its mesh)."""
     import numpy as np
     import trimesh
 
-    from omnidex_core.datagen.energies import hand_object_depth
     from omnidex_core.objects.asset import ObjectAsset, PartInfo
+
+    q = hand.pose("open")[None]
+    st = hand.forward(None, None, q, with_surface=True)
+    center, normal, approach = (v[0] for v in hand.palm_frame(st))
+    t = torch.linspace(-0.03, 0.03, 601)
+    d = hand.signed_distance(st, (center + t[:, None] * normal)[None])[0]
+    t_surface = float(t[((t > 0) & (d > 0)).nonzero()[0, 0]])  # where the palm's surface is, along its normal
+    axis = torch.linalg.cross(normal, approach)
+    T = np.eye(4)
+    T[:3, :3] = torch.stack([axis, approach, normal], 1).double().numpy()  # thin along the normal
+    T[:3, 3] = (center + (t_surface - depth) * normal).double().numpy()
+    rod = trimesh.creation.box(extents=(0.02, 0.002, 0.002), transform=T)
+    asset = ObjectAsset(name="rod", category="rod", vertices=rod.vertices, faces=rod.faces,
+                        face_labels=np.zeros(len(rod.faces), dtype=np.int64),
+                        parts=(PartInfo(name="body", affordance="WrapGrasp"),), mass=0.1, source="test")
+    return q, st, asset, rod
+
+
+def _mujoco_hand_object_depth(hand, rod, qpos) -> float:
+    import numpy as np
+
     from omnidex_core.plugins import registry
     from omnidex_core.sim import FCProtocol, SimScene
     from omnidex_core.sim.types import HandPose
 
-    q = leap.pose("open")[None]
-    st = leap.forward(None, None, q, with_surface=True)
-    center, normal, approach = (v[0] for v in leap.palm_frame(st))
-    t = torch.linspace(-0.03, 0.03, 601)
-    d = leap.signed_distance(st, (center + t[:, None] * normal)[None])[0]
-    outside = (t > 0) & (d > 0)
-    t_surface = float(t[outside.nonzero()[0, 0]])  # where the palm's surface is, along its normal
-    axis = torch.linalg.cross(normal, approach)
-    frame = torch.stack([axis, approach, normal], 1).double().numpy()  # rod along axis, thin along the normal
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = frame, (center + (t_surface - 0.002) * normal).double().numpy()
-    rod = trimesh.creation.box(extents=(0.04, 0.002, 0.002), transform=T)
-    asset = ObjectAsset(name="rod", category="rod", vertices=rod.vertices, faces=rod.faces,
-                        face_labels=np.zeros(len(rod.faces), dtype=np.int64),
-                        parts=(PartInfo(name="body", affordance="WrapGrasp"),), mass=0.1, source="test")
+    backend = registry().create("sims", "mujoco")
+    backend.load(SimScene(hand, "rod", [rod], FCProtocol().physics))
+    backend.reset(HandPose.from_qpos(np.asarray(qpos, float)))
+    return backend.penetration().hand_object
+
+
+def test_hand_object_depth_catches_a_thin_part_inside_a_link_as_mujoco_does(leap):
+    """A 2 mm rod lying 1-3 mm under the palm's surface: no hand sample is inside it, so the hand-into-object
+    depth is 0, but its samples are inside the palm; the two-way depth reports what MuJoCo's contact reports."""
+    from omnidex_core.datagen.energies import hand_object_depth
+
+    q, st, asset, rod = _rod_in_palm(leap, 0.002)
     pts = torch.as_tensor(asset.sample_surface(2048, seed=0).points, dtype=torch.float32)
     sdf = asset.sdf()
     assert penetration_hand_into_object(st, sdf, reduce="max").item() == 0.0
     depth = hand_object_depth(st, leap, sdf, pts).item()
     assert depth > 0.0025
-    backend = registry().create("sims", "mujoco")
-    backend.load(SimScene(leap, "rod", [rod], FCProtocol().physics))
-    backend.reset(HandPose(np.zeros(3), np.array([1.0, 0, 0, 0]), q[0].numpy()))
-    assert abs(backend.penetration().hand_object - depth) < 0.0005
+    qpos = torch.cat([torch.zeros(3), torch.tensor([1.0, 0, 0, 0]), q[0]])
+    assert abs(_mujoco_hand_object_depth(leap, rod, qpos) - depth) < 0.0005
+
+
+def test_the_pregrasp_backs_off_until_a_thin_part_inside_the_palm_is_clear(leap):
+    """A grasp with a rod 8 mm deep in the palm: one 5 mm back-off leaves it inside (no hand sample touches it), so
+    the pregrasp search must measure the object's samples too; MuJoCo confirms where the pregrasp ends up."""
+    from omnidex_core.datagen.states import StatesConfig, derive_states
+    from omnidex_core.datagen.types import GraspConfiguration, InitialPoses, OptimResult
+
+    q, _, asset, rod = _rod_in_palm(leap, 0.008)
+    z = torch.zeros(1, 0, 3)
+    cfg = GraspConfiguration(feix_id=0, feix_name="test", coarse="power", opposition="palm", active_fingers=(),
+                             contact_links={}, contact_regions=(), primary_regions=(0, 0), pregrasp_pose="open",
+                             part="body", affordance="WrapGrasp")
+    init = InitialPoses(wrist_pos=torch.zeros(1, 3), wrist_rot=torch.eye(3)[None], q=q, center=torch.zeros(1, 3),
+                        force_dir=torch.tensor([[1.0, 0, 0]]), target_points=z, target_normals=z,
+                        target_regions=(), active_joints=torch.zeros(leap.n_dof, dtype=torch.bool),
+                        collisions=torch.zeros(1, dtype=torch.long), config=cfg)
+    res = OptimResult(torch.zeros(1, 3), torch.eye(3)[None], q, {}, init)
+    assert _mujoco_hand_object_depth(leap, rod, derive_states(leap, asset, res).grasp[0]) > 0.007
+    old = derive_states(leap, asset, res, StatesConfig(object_points=0)).pregrasp[0]
+    assert _mujoco_hand_object_depth(leap, rod, old) > 0.002  # the hand's samples alone: still inside
+    assert _mujoco_hand_object_depth(leap, rod, derive_states(leap, asset, res).pregrasp[0]) < 1e-4
 
 
 def test_the_edge_term_moves_touching_links_off_sharp_edges(leap, box):
