@@ -6,7 +6,8 @@ Prints, over the grasp ids both datasets hold: each one's success rate, how many
 loses against the first, the same for the affordance match of all grasps, how many stored grasp states differ
 (e.g. the ones a physics settle changed), per opposition (pad / side / palm) the realised fingers, affordance
 match, success and the simulator's hand-hand penetration at the grasp state (palm types: also palm contact),
-the grasps whose pregrasp the simulator finds inside the object (>= 0.5 mm) and how often they hold, and the
+the grasps whose pregrasp the simulator finds inside the object (>= 0.5 mm) and how often they hold, those
+failing the protocol's pre-filter (pregrasp penetration > 1 cm, hand-object or hand-hand), and the
 realised fingers / affordance match of each one's kept grasps. This is where the README's "N gained,
 M lost" figures come from.
 
@@ -34,11 +35,16 @@ def _load(path: str, sim: str, protocol: str) -> dict[str, dict]:
     none = [None] * len(val["grasp_id"])
     hand_hand = val.get("pen_grasp_hand_hand_m", none)
     pregrasp = val.get("pen_pregrasp_hand_object_m", none)
-    for gid, ok, hh, pre in zip(val["grasp_id"], val["success"], hand_hand, pregrasp):
+    pregrasp_self = val.get("pen_pregrasp_hand_hand_m", none)
+    prefilter = val.get("prefilter_passed", [True] * len(val["grasp_id"]))
+    for gid, ok, hh, pre, pre_hh, passed in zip(val["grasp_id"], val["success"], hand_hand, pregrasp, pregrasp_self,
+                                                prefilter):
         if gid in grasps:
             grasps[gid]["success"] = bool(ok)
             grasps[gid]["hand_hand_m"] = hh
             grasps[gid]["pregrasp_depth_m"] = pre
+            grasps[gid]["pregrasp_self_m"] = pre_hh
+            grasps[gid]["prefilter_passed"] = bool(passed)
     return {k: g for k, g in grasps.items() if "success" in g}
 
 
@@ -83,6 +89,12 @@ def main() -> None:
             print(f"{name}: pregrasp inside the object (simulator depth >= {PREGRASP_INSIDE_M * 1e3:.1f} mm) "
                   f"{int(inside.sum())} grasps ({inside.mean():.1%}), success {ok[inside].mean():.1%} "
                   f"(the others {ok[~inside].mean():.1%})")
+    for name, d in (("first", A), ("second", B)):  # the protocol's pre-filter (1 cm at the pregrasp)
+        failed = [i for i in ids if not d[i]["prefilter_passed"]]
+        if failed:
+            selfp = sum((d[i]["pregrasp_self_m"] or 0.0) > (d[i]["pregrasp_depth_m"] or 0.0) for i in failed)
+            print(f"{name}: pregrasp pre-filter failed for {len(failed)} grasps ({len(failed) / len(ids):.1%}; "
+                  f"deepest hand-hand rather than hand-object: {selfp})")
     for name, d, s in (("first", A, sa), ("second", B, sb)):
         kept = [d[i] for i, ok in zip(ids, s) if ok]
         if kept:

@@ -55,8 +55,10 @@ class StatesConfig(BaseModel):
     open_blends: tuple[float, ...] = Field((0.0, 0.25, 0.5, 1.0), description="pregrasp search: fractions of the "
                                            "way from the DLS-opened joints to the open pose, tried in order")
     damping: float = Field(1e-4, gt=0, description="DLS damping lambda (m^2)")
-    path_checks: tuple[float, ...] = Field((0.33, 0.67), description="pregrasp search: points of the pregrasp -> "
-                                           "grasp path (fractions) that must not penetrate deeper than the grasp")
+    path_checks: tuple[float, ...] = Field((0.2, 0.4, 0.6, 0.8, 0.9), description="pregrasp search: points of the "
+                                           "pregrasp -> grasp path (fractions) that must not penetrate deeper than "
+                                           "the grasp (a finger swinging in along its joint path can sweep through "
+                                           "the object near the end of the approach)")
     path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
     sdf_resolution: int = Field(96, ge=8)
     object_points: int = Field(8192, ge=0, description="pregrasp search: object surface samples checked against "
@@ -66,6 +68,14 @@ class StatesConfig(BaseModel):
                                      "grasp state (by its self-collision spheres) that the search looks at")
     object_points_k: int = Field(256, ge=1, description="of those, the ones nearest the hand's self-collision "
                                  "spheres measured exactly at each candidate")
+    self_points_k: int = Field(128, ge=0, description="pregrasp search: per candidate, the hand's surface samples "
+                               "nearest another link's self-collision spheres whose depth inside the links they may "
+                               "touch is measured exactly (HandModel.surface_self_penetration); a candidate may not "
+                               "self-penetrate deeper than the grasp. 0 = the covering spheres' overlap, which "
+                               "misses the corners of side-by-side finger links")
+    self_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra self-penetration depth at the pregrasp")
+    keep_joints_fallback: bool = Field(True, description="pregrasp search: after the open blends, try the grasp's "
+                                       "own joints with the wrist backed off")
     touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
@@ -223,9 +233,10 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     else:
         q_sq, q_pre = q.clone(), q.clone()
 
-    # Pregrasp search: the smallest change (opening blended towards the open pose, then wrist back-off) whose
-    # hand is clear of the object (no deeper than the grasp, at most 0.1 mm, either way round) and adds no
-    # self-penetration. Only the grasps still searching are evaluated.
+    # Pregrasp search: the smallest change (opening blended towards the open pose, then wrist back-off; last the
+    # grasp's own joints, backed off) whose hand is clear of the object (no deeper than the grasp, at most 0.1 mm,
+    # either way round) and self-penetrates no deeper than the grasp (the simulator's pre-filter rejects a
+    # pregrasp whose fingers opened into each other). Only the grasps still searching are evaluated.
     obj_pts = None
     if cfg.object_points:  # per grasp, the samples near its hand (the search moves it a few centimetres)
         obj_pts = torch.as_tensor(asset.sample_surface(cfg.object_points, seed=0).points, dtype=q.dtype,
@@ -236,7 +247,13 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
         local = None if obj_pts is None else obj_pts if rows is None else obj_pts[rows]
         return hand_object_depth(hand.forward(p, rot, qq, with_surface=True), hand, sdf, local, cfg.object_points_k)
 
-    spen_grasp = hand.self_penetration(st)
+    def self_depth(qq: torch.Tensor) -> torch.Tensor:  # independent of the wrist
+        if cfg.self_points_k:
+            return hand.surface_self_penetration(hand.forward(pos, R, qq, with_surface=True), cfg.self_points_k,
+                                                 reduce="max")
+        return hand.self_penetration(hand.forward(pos, R, qq, with_surface=False))
+
+    spen_grasp = self_depth(q)
     pen_grasp = depth(pos, R, q)
     limit = torch.minimum(pen_grasp, torch.full_like(pen_grasp, 1e-4))
     q_open = hand.pose("open") if "open" in hand.meta.pose_names else q_pre[0]
@@ -247,25 +264,34 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     best_cost = torch.full((B,), float("inf"), dtype=q.dtype, device=q.device)
     backs = [cfg.backoff * k for k in range(1, int(cfg.max_backoff / cfg.backoff) + 1)] if cfg.backoff > 0 else [0.0]
     found = torch.zeros(B, dtype=torch.bool, device=q.device)
-    for blend in cfg.open_blends:
-        cand_q_all = torch.where(active, hand.clamp(q_pre + blend * (q_open - q_pre)), q)
-        spen_ok_all = hand.self_penetration(hand.forward(pos, R, cand_q_all, with_surface=False)) \
-            <= spen_grasp + 1e-4
+    blends: list[torch.Tensor] = [torch.where(active, hand.clamp(q_pre + b * (q_open - q_pre)), q)
+                                  for b in cfg.open_blends]
+    if cfg.keep_joints_fallback:
+        blends.append(q)
+    for cand_q_all in blends:
+        tol = cfg.self_tolerance if cfg.self_points_k else 1e-4
+        spen_excess_all = torch.relu(self_depth(cand_q_all) - spen_grasp - tol)
         for back in backs:
             i = (~found).nonzero()[:, 0]
             p_i, R_i, q_i, c_q = pos[i], R[i], q[i], cand_q_all[i]
             cand_pos = p_i - back * normal[i]
-            pen = depth(cand_pos, R_i, c_q, i)
-            # the validator moves linearly from pregrasp to grasp: the path must not sweep through the object
-            path = torch.zeros_like(pen)
-            for t in cfg.path_checks:
-                path = torch.maximum(path, depth(cand_pos + t * (p_i - cand_pos), R_i, c_q + t * (q_i - c_q), i))
-            ok = spen_ok_all[i] & (pen <= limit[i]) & (path <= torch.clamp(pen_grasp[i], min=1e-4)
-                                                        + cfg.path_tolerance)
-            pen = torch.maximum(pen, path)
-            # fallback for grasps where nothing is clear: the least penetrating candidate
-            take = ok | (pen < best_cost[i])
-            best_cost[i] = torch.where(take, pen, best_cost[i])
+            ok = spen_excess_all[i] <= 0
+            # cost, for grasps where nothing is clear: the candidate's deepest penetration (pregrasp and path,
+            # either way round), the least is kept
+            cost = torch.maximum(depth(cand_pos, R_i, c_q, i), spen_excess_all[i])
+            ok &= cost <= limit[i]
+            # the validator moves linearly from pregrasp to grasp: the path must not sweep through the object.
+            # Measured only where the candidate may still be taken (clear so far, or cheaper than the best)
+            path_limit = torch.clamp(pen_grasp[i], min=1e-4) + cfg.path_tolerance
+            for t in sorted(cfg.path_checks, reverse=True):
+                j = (ok | (cost < best_cost[i])).nonzero()[:, 0]
+                if not len(j):
+                    break
+                d = depth(cand_pos[j] + t * (p_i[j] - cand_pos[j]), R_i[j], c_q[j] + t * (q_i[j] - c_q[j]), i[j])
+                cost[j] = torch.maximum(cost[j], d)
+                ok[j] &= d <= path_limit[j]
+            take = ok | (cost < best_cost[i])
+            best_cost[i] = torch.where(take, cost, best_cost[i])
             best_pos[i[take]], best_q[i[take]] = cand_pos[take], c_q[take]
             found[i[ok]] = True
             if found.all():

@@ -354,12 +354,15 @@ class HandModel:
         return proxy.topk(min(k, pts.shape[1]), dim=-1, largest=False).indices
 
     def surface_self_penetration(self, state: HandState, k: int | None = 128, margin: float = 0.0,
-                                 index: torch.Tensor | None = None) -> torch.Tensor:
-        """(B,) sum of the depths of the hand's surface samples inside the collision geometry of the links they may
-        touch (:attr:`link_pairs`), counted from ``margin`` outside it (metres). Exact for boxes, cylinders and
-        spheres, where the spheres of :meth:`self_penetration` miss the corners of side-by-side finger links.
-        Only the candidates ``index`` (B, k) are measured (default: :meth:`self_contact_candidates` with ``k``;
-        ``k=None``: every sample). Needs ``forward(..., with_surface=True)``."""
+                                 index: torch.Tensor | None = None, reduce: str = "sum") -> torch.Tensor:
+        """(B,) sum (``reduce="max"``: the deepest) of the depths of the hand's surface samples inside the collision
+        geometry of the links they may touch (:attr:`link_pairs`), counted from ``margin`` outside it (metres).
+        Exact for boxes, cylinders and spheres, where the spheres of :meth:`self_penetration` miss the corners of
+        side-by-side finger links. Only the candidates ``index`` (B, k) are measured (default:
+        :meth:`self_contact_candidates` with ``k``; ``k=None``: every sample). Needs ``forward(...,
+        with_surface=True)``."""
+        if reduce not in ("sum", "max"):
+            raise ValueError(f"reduce must be 'sum' or 'max', not {reduce!r}")
         if state.surface_points is None:
             raise ValueError("surface_self_penetration needs hand.forward(..., with_surface=True)")
         pts, plink = state.surface_points, state.surface_link
@@ -378,7 +381,8 @@ class HandModel:
         best = pts.new_full(pts.shape[:2], float("inf"))
         for d, link in self._geom_distances(state, pts):  # (B, k, G), (G,)
             best = torch.minimum(best, torch.where(allowed[plink][..., link], d, inf).amin(-1))
-        return torch.relu(margin - best).sum(-1)
+        depth = torch.relu(margin - best)
+        return depth.sum(-1) if reduce == "sum" else depth.amax(-1)
 
     def self_penetration(self, state: HandState) -> torch.Tensor:
         """(B,) sum over :attr:`sphere_pairs` of the sphere overlap depth (metres); 0 when no spheres overlap."""

@@ -211,6 +211,9 @@ def test_surface_self_penetration_agrees_with_mujoco_where_the_spheres_do_not(le
         st = leap.forward(None, None, q, with_surface=True)
         assert (_mujoco_self_depth(leap, q) > 0.002) == collides
         assert (leap.surface_self_penetration(st).item() > 0) == collides
+        # the deepest sample: a lower bound of MuJoCo's deepest contact (the samples lie ~4 mm apart)
+        deepest, sim = leap.surface_self_penetration(st, reduce="max").item(), _mujoco_self_depth(leap, q)
+        assert 0.5 * sim <= deepest <= sim + 1e-4
     assert leap.self_penetration(leap.forward(None, None, apart)).item() > 0.004  # what the spheres report
     assert leap.self_penetration(leap.forward(None, None, corners)).item() == 0.0
     # its gradient separates the links
@@ -295,26 +298,53 @@ def test_hand_object_depth_catches_a_thin_part_inside_a_link_as_mujoco_does(leap
     assert abs(_mujoco_hand_object_depth(leap, rod, qpos) - depth) < 0.0005
 
 
-def test_the_pregrasp_backs_off_until_a_thin_part_inside_the_palm_is_clear(leap):
-    """A grasp with a rod 8 mm deep in the palm: one 5 mm back-off leaves it inside (no hand sample touches it), so
-    the pregrasp search must measure the object's samples too; MuJoCo confirms where the pregrasp ends up."""
-    from omnidex_core.datagen.states import StatesConfig, derive_states
+def _optimised_at(hand, q, active: bool):
+    """An OptimResult of one grasp at joints q (1, n_dof), wrist at the origin, with no designated regions (the
+    pregrasp search alone decides its pregrasp); ``active``: every joint may open, else none."""
     from omnidex_core.datagen.types import GraspConfiguration, InitialPoses, OptimResult
 
-    q, _, asset, rod = _rod_in_palm(leap, 0.008)
     z = torch.zeros(1, 0, 3)
     cfg = GraspConfiguration(feix_id=0, feix_name="test", coarse="power", opposition="palm", active_fingers=(),
                              contact_links={}, contact_regions=(), primary_regions=(0, 0), pregrasp_pose="open",
                              part="body", affordance="WrapGrasp")
     init = InitialPoses(wrist_pos=torch.zeros(1, 3), wrist_rot=torch.eye(3)[None], q=q, center=torch.zeros(1, 3),
-                        force_dir=torch.tensor([[1.0, 0, 0]]), target_points=z, target_normals=z,
-                        target_regions=(), active_joints=torch.zeros(leap.n_dof, dtype=torch.bool),
+                        force_dir=torch.tensor([[1.0, 0, 0]]), target_points=z, target_normals=z, target_regions=(),
+                        active_joints=torch.full((hand.n_dof,), active, dtype=torch.bool),
                         collisions=torch.zeros(1, dtype=torch.long), config=cfg)
-    res = OptimResult(torch.zeros(1, 3), torch.eye(3)[None], q, {}, init)
+    return OptimResult(torch.zeros(1, 3), torch.eye(3)[None], q, {}, init)
+
+
+def test_the_pregrasp_backs_off_until_a_thin_part_inside_the_palm_is_clear(leap):
+    """A grasp with a rod 8 mm deep in the palm: one 5 mm back-off leaves it inside (no hand sample touches it), so
+    the pregrasp search must measure the object's samples too; MuJoCo confirms where the pregrasp ends up."""
+    from omnidex_core.datagen.states import StatesConfig, derive_states
+
+    q, _, asset, rod = _rod_in_palm(leap, 0.008)
+    res = _optimised_at(leap, q, active=False)
     assert _mujoco_hand_object_depth(leap, rod, derive_states(leap, asset, res).grasp[0]) > 0.007
     old = derive_states(leap, asset, res, StatesConfig(object_points=0)).pregrasp[0]
     assert _mujoco_hand_object_depth(leap, rod, old) > 0.002  # the hand's samples alone: still inside
     assert _mujoco_hand_object_depth(leap, rod, derive_states(leap, asset, res).pregrasp[0]) < 1e-4
+
+
+def test_the_pregrasp_does_not_open_fingers_into_each_other(leap, monkeypatch):
+    """Opening towards a pose whose side-by-side finger links overlap at their box corners (MuJoCo: 4.4 mm; their
+    covering spheres do not overlap): the search measures the hand's self-penetration exactly and, with no opening
+    clear, keeps the grasp's joints and backs the wrist off, which the simulator's pre-filter sees clear."""
+    from omnidex_core.datagen.states import StatesConfig, derive_states
+
+    corners = torch.tensor([0.012, 0.399, 0.652, 0.003, 0.733, 0.261, 0.907, 0.925, 0.273, -0.225, 1.129, 0.426,
+                            0.0, 0.0, 0.0, 0.0])
+    q, _, asset, _ = _rod_in_palm(leap, -0.05)  # the object 5 cm off the palm: clear whatever the fingers do
+    poses = leap.pose
+    monkeypatch.setattr(leap, "pose", lambda name: corners.clone() if name == "open" else poses(name))
+    res = _optimised_at(leap, q, active=True)
+    assert _mujoco_self_depth(leap, q) == 0.0
+    spheres = derive_states(leap, asset, res, StatesConfig(open_blends=(1.0,), self_points_k=0)).pregrasp
+    assert torch.allclose(spheres[0, 7:], corners) and _mujoco_self_depth(leap, spheres[:, 7:]) > 0.004
+    exact = derive_states(leap, asset, res, StatesConfig(open_blends=(1.0,))).pregrasp
+    assert torch.allclose(exact[0, 7:], q[0]) and _mujoco_self_depth(leap, exact[:, 7:]) == 0.0
+    assert exact[0, :3].norm().item() > 0.004  # the wrist backed off
 
 
 def test_the_edge_term_moves_touching_links_off_sharp_edges(leap, box):
