@@ -268,8 +268,8 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
                                   for b in cfg.open_blends]
     if cfg.keep_joints_fallback:
         blends.append(q)
+    tol = cfg.self_tolerance if cfg.self_points_k else 1e-4
     for cand_q_all in blends:
-        tol = cfg.self_tolerance if cfg.self_points_k else 1e-4
         spen_excess_all = torch.relu(self_depth(cand_q_all) - spen_grasp - tol)
         for back in backs:
             i = (~found).nonzero()[:, 0]
