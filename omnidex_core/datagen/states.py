@@ -73,7 +73,8 @@ class StatesConfig(BaseModel):
                                "touch is measured exactly (HandModel.surface_self_penetration); a candidate may not "
                                "self-penetrate deeper than the grasp. 0 = the covering spheres' overlap, which "
                                "misses the corners of side-by-side finger links")
-    self_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra self-penetration depth at the pregrasp")
+    self_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra self-penetration depth at the pregrasp "
+                                  "(with self_points_k 0: 0.1 mm of the spheres' overlap sum)")
     keep_joints_fallback: bool = Field(True, description="pregrasp search: after the open blends, try the grasp's "
                                        "own joints with the wrist backed off")
     touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
@@ -243,18 +244,20 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
                                   device=q.device)
         obj_pts = obj_pts[nearest_by_spheres(st, obj_pts[None].expand(q.shape[0], -1, -1), cfg.object_points_local)]
 
-    def depth(p: torch.Tensor, rot: torch.Tensor, qq: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
+    def depth_of(state: "HandState", rows: torch.Tensor | None = None) -> torch.Tensor:
         local = None if obj_pts is None else obj_pts if rows is None else obj_pts[rows]
-        return hand_object_depth(hand.forward(p, rot, qq, with_surface=True), hand, sdf, local, cfg.object_points_k)
+        return hand_object_depth(state, hand, sdf, local, cfg.object_points_k)
 
-    def self_depth(qq: torch.Tensor) -> torch.Tensor:  # independent of the wrist
+    def depth(p: torch.Tensor, rot: torch.Tensor, qq: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
+        return depth_of(hand.forward(p, rot, qq, with_surface=True), rows)
+
+    def self_depth_of(state: "HandState") -> torch.Tensor:  # independent of the wrist
         if cfg.self_points_k:
-            return hand.surface_self_penetration(hand.forward(pos, R, qq, with_surface=True), cfg.self_points_k,
-                                                 reduce="max")
-        return hand.self_penetration(hand.forward(pos, R, qq, with_surface=False))
+            return hand.surface_self_penetration(state, cfg.self_points_k, reduce="max")
+        return hand.self_penetration(state)
 
-    spen_grasp = self_depth(q)
-    pen_grasp = depth(pos, R, q)
+    spen_grasp = self_depth_of(st)
+    pen_grasp = depth_of(st)
     limit = torch.minimum(pen_grasp, torch.full_like(pen_grasp, 1e-4))
     q_open = hand.pose("open") if "open" in hand.meta.pose_names else q_pre[0]
     q_open = torch.where(active, q_open, q[0])  # only active joints open
@@ -264,13 +267,14 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
     best_cost = torch.full((B,), float("inf"), dtype=q.dtype, device=q.device)
     backs = [cfg.backoff * k for k in range(1, int(cfg.max_backoff / cfg.backoff) + 1)] if cfg.backoff > 0 else [0.0]
     found = torch.zeros(B, dtype=torch.bool, device=q.device)
-    blends: list[torch.Tensor] = [torch.where(active, hand.clamp(q_pre + b * (q_open - q_pre)), q)
-                                  for b in cfg.open_blends]
-    if cfg.keep_joints_fallback:
-        blends.append(q)
     tol = cfg.self_tolerance if cfg.self_points_k else 1e-4
-    for cand_q_all in blends:
-        spen_excess_all = torch.relu(self_depth(cand_q_all) - spen_grasp - tol)
+    for blend in (*cfg.open_blends, *((None,) if cfg.keep_joints_fallback else ())):  # None: the grasp's joints
+        if blend is None:
+            cand_q_all, spen_excess_all = q, torch.zeros_like(spen_grasp)
+        else:
+            cand_q_all = torch.where(active, hand.clamp(q_pre + blend * (q_open - q_pre)), q)
+            spen_excess_all = torch.relu(self_depth_of(hand.forward(pos, R, cand_q_all, with_surface=True))
+                                         - spen_grasp - tol)
         for back in backs:
             i = (~found).nonzero()[:, 0]
             p_i, R_i, q_i, c_q = pos[i], R[i], q[i], cand_q_all[i]
