@@ -3,6 +3,7 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP. Fix
 
     OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/bench_datagen_fc.py
     OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
+    HAND=leap_hifi ...                                            # another registered hand (default leap)
 
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
 direction), mean optimised penetration (hand samples in the object SDF) and mean |sdf| per designated region.
@@ -36,7 +37,7 @@ from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
 
 
 def main() -> None:
-    hand = registry().create("hands", "leap")
+    hand = registry().create("hands", os.environ.get("HAND", "leap"))
     lib = registry().create("objects", "builtin")
     objs = os.environ.get("OBJS", "bottle_001,mug_000").split(",")
     types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))
