@@ -50,6 +50,7 @@ def main() -> None:
     mj_depth: list[float] = []
     squeeze_moved = squeeze_shifted = fails = 0
     by_residual: list[tuple[float, bool]] = []
+    by_opp: dict[str, list[tuple[bool, bool]]] = {}
     for on in objs:
         asset = lib.load(on)
         scene = SimScene(hand, asset.name, asset.convex_pieces(), proto.physics)
@@ -70,6 +71,7 @@ def main() -> None:
             batch = derive_states(hand, asset, res, StatesConfig(**sc))
             sem = realised_semantics(hand, asset, batch)
             marks = []
+            row_match = 0
             for i in range(batch.grasp.shape[0]):
                 states = GraspStates(*(HandPose.from_qpos(x[i].numpy()) for x in
                                        (batch.pregrasp, batch.grasp, batch.squeeze)))
@@ -85,18 +87,25 @@ def main() -> None:
                     squeeze_moved += proto.moved_too_far(start, now)
                     squeeze_shifted += proto.model_copy(update=dict(max_translation_m=0.01, max_rotation_deg=10.0)
                                                         ).moved_too_far(start, now)
-                match += set(sem.contact_fingers[i]) == set(cfg.active_fingers)
+                fm = set(sem.contact_fingers[i]) == set(cfg.active_fingers)
+                match += fm
+                row_match += fm
+                by_opp.setdefault(cfg.opposition, []).append((bool(r.success), bool(fm)))
                 marks.append("P" if not r.prefilter_passed else "." if r.success else r.directions[-1].direction)
             tot += len(marks)
             e = res.energies
             pens += e["pen_depth"].tolist()
             print(f"{on:16s} {cfg.feix_name:22s} fc {marks.count('.')}/{len(marks)} {''.join(marks):10s} "
                   f"pen {1000 * e['pen_depth'].mean():.2f} mm  touch/region "
-                  f"{1000 * (e['touch'] / len(init.target_regions)).mean():.1f} mm", flush=True)
+                  f"{1000 * (e['touch'] / len(init.target_regions)).mean():.1f} mm  fingers {row_match}/{len(marks)}",
+                  flush=True)
         backend.close()
     print(f"TOTAL fc {ok}/{tot} = {ok / max(tot, 1):.2f}  mean pen {1000 * np.mean(pens):.3f} mm  "
           f"realised fingers == intended {match / max(tot, 1):.2f}  optimise {1000 * t_opt / max(tot, 1):.0f} ms/grasp "
           f"(batches of {B})")
+    print("by opposition: " + "  ".join(
+        f"{o} fc {sum(s for s, _ in v)}/{len(v)} fingers {sum(f for _, f in v)} (held {sum(f for s, f in v if s)}"
+        f"/{sum(s for s, _ in v)})" for o, v in sorted(by_opp.items())))
     print(f"MuJoCo contact depth at the grasp state: mean {1000 * np.nanmean(mj_depth):.2f} mm; failures whose "
           f"closing alone (no disturbance) moved the object > 1 cm or > 10 deg: {squeeze_shifted}/{fails}, past the "
           f"limits (5 cm / 15 deg): {squeeze_moved}/{fails}")

@@ -123,3 +123,7 @@ sim:
     - [pip_4, mcp_joint]
     - [pip_4, mcp_joint_2]
     - [pip_4, mcp_joint_3]
+# The normal term turns the designated pads to face the object: LEAP's fingertips otherwise touch with their sides
+# in pinches and roll the object past the fc test's 15 degrees while squeezing (optimiser benchmark set, 200 grasps:
+# normal 0.5 / 5 / 15 / 30 -> fc 59 / 62.5 / 64 / 69.5 %, realised fingers 93 / 92 / 85 / 82 %; docs/datagen.md).
+datagen: {weights: {normal: 5.0}}
