@@ -1,12 +1,18 @@
 """MuJoCo ``fc`` success of optimised grasps from the full sampler chain (f_config -> AC-Sampler ->
-Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP. Fixed seeds per (object, type).
+Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or ``HAND``). Fixed seeds per
+(object, type).
 
     OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/bench_datagen_fc.py
     OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
     HAND=leap_hifi ...                                            # another registered hand (default leap)
 
+``OC`` applies over ``OptimConfig()``'s defaults, not over the hand annotation's ``datagen.weights`` that
+``omnidex generate`` adds (LEAP: ``normal`` 5; DLR-HIT II: ``finger`` 1000): pass them in ``OC`` to measure what a
+job runs.
+
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
-direction), mean optimised penetration (hand samples in the object SDF) and mean |sdf| per designated region.
+direction), mean optimised penetration (hand samples in the object SDF), mean |sdf| per designated region and
+how many grasps realise the intended fingers.
 At the end: MuJoCo's contact depth at the grasp state, how many failures already moved the object past the
 protocol's limits during pregrasp -> grasp -> squeeze (before any disturbance), and success by the grasps'
 friction-cone wrench residual (``energies["wrench"]``).

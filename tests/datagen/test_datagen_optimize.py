@@ -145,7 +145,6 @@ def test_vote_term_switches_on_at_vote_start(leap):
     assert "vote" in never.energies  # the final energies still report the term
 
 
-
 def test_leap_annotation_raises_the_normal_term_and_a_job_overrides_it(leap):
     """LEAP's annotation sets the normal term's weight (its pinches roll the object when a fingertip touches with
     its side; docs/datagen.md): the pipeline's optimiser settings carry it, a job's own weight wins, and a hand
