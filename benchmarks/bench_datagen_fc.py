@@ -6,9 +6,8 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or 
     OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
     HAND=leap_hifi ...                                            # another registered hand (default leap)
 
-``OC`` applies over ``OptimConfig()``'s defaults, not over the hand annotation's ``datagen.weights`` that
-``omnidex generate`` adds (LEAP: ``normal`` 5; DLR-HIT II: ``finger`` 1000): pass them in ``OC`` to measure what a
-job runs.
+The optimiser runs with what ``omnidex generate`` uses for the hand (``pipeline.optim_config``: ``OC`` over the hand
+annotation's ``datagen.weights`` over the defaults; LEAP: ``normal`` 5, DLR-HIT II: ``finger`` 1000).
 
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
 direction), mean optimised penetration (hand samples in the object SDF), mean |sdf| per designated region and
@@ -34,7 +33,8 @@ torch.set_num_threads(1)
 from omnidex_core.datagen.configuration import f_config  # noqa: E402
 from omnidex_core.datagen.contacts import sample_primary_contacts  # noqa: E402
 from omnidex_core.datagen.initial import sample_initial_poses  # noqa: E402
-from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
+from omnidex_core.datagen.optimize import object_geometry, optimise  # noqa: E402
+from omnidex_core.datagen.pipeline import optim_config  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
@@ -49,6 +49,7 @@ def main() -> None:
     types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))
     B = int(os.environ.get("B", 4))
     oc, sc = eval(os.environ.get("OC", "{}")), eval(os.environ.get("SC", "{}"))
+    optim = optim_config(oc, hand)
     proto = get_protocol("fc")
     tot = ok = match = 0
     pens: list[float] = []
@@ -60,7 +61,7 @@ def main() -> None:
     for on in objs:
         asset = lib.load(on)
         scene = SimScene(hand, asset.name, asset.convex_pieces(), proto.physics)
-        geom = object_geometry(asset, OptimConfig(**oc).n_object_points)
+        geom = object_geometry(asset, optim.n_object_points)
         backend = registry().create("sims", "mujoco")
         backend.load(scene)
         for tid in types:
@@ -72,7 +73,7 @@ def main() -> None:
             except Exception:  # type not applicable to this object
                 continue
             t0 = time.perf_counter()
-            res = optimise(hand, asset, init, OptimConfig(**oc), geom)
+            res = optimise(hand, asset, init, optim, geom)
             t_opt += time.perf_counter() - t0
             batch = derive_states(hand, asset, res, StatesConfig(**sc))
             sem = realised_semantics(hand, asset, batch)

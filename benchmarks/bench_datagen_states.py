@@ -44,6 +44,7 @@ def main() -> None:
     a = ap.parse_args()
     hand, lib = registry().create("hands", "leap"), registry().create("objects", "builtin")
     configs = [("defaults", StatesConfig())] + [(text, StatesConfig(**eval(text))) for text in a.states]
+    oc = optim_config({}, hand)
     runs = []
     for spec in a.units.split(","):
         name, tid = spec.split(":")
@@ -52,7 +53,6 @@ def main() -> None:
         cfg = f_config(get_grasp_type(int(tid)), hand, asset, rng)
         init = sample_initial_poses(hand, asset, cfg, sample_primary_contacts(asset, cfg, a.batch, rng), rng,
                                     batch=a.batch)
-        oc = optim_config({}, hand)
         runs.append((asset, optimise(hand, asset, init, oc, object_geometry(asset, oc.n_object_points))))
     seconds = {label: 0.0 for label, _ in configs}
     pregrasps: dict[str, list[torch.Tensor]] = {label: [] for label, _ in configs}

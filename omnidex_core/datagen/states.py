@@ -273,8 +273,8 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
             cand_q_all, spen_excess_all = q, torch.zeros_like(spen_grasp)
         else:
             cand_q_all = torch.where(active, hand.clamp(q_pre + blend * (q_open - q_pre)), q)
-            spen_excess_all = torch.relu(self_depth_of(hand.forward(pos, R, cand_q_all, with_surface=True))
-                                         - spen_grasp - tol)
+            cand_st = hand.forward(pos, R, cand_q_all, with_surface=bool(cfg.self_points_k))  # spheres need none
+            spen_excess_all = torch.relu(self_depth_of(cand_st) - spen_grasp - tol)
         for back in backs:
             i = (~found).nonzero()[:, 0]
             p_i, R_i, q_i, c_q = pos[i], R[i], q[i], cand_q_all[i]

@@ -232,8 +232,11 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
     from omnidex_core.datagen.configuration import DataGenError
     from omnidex_core.datagen.pipeline import optim_config
 
-    assert optim_config({}, leap).weights.finger == 0.0  # LEAP's annotation sets no weights
+    assert optim_config({}, leap).weights.finger == 0.0  # LEAP's annotation leaves the finger term off
+    assert optim_config({}, leap).weights.normal == 5.0 > EnergyWeights().normal  # and raises the normal term
+    assert optim_config({"weights": {"normal": 1.0}}, leap).weights.normal == 1.0  # which a job overrides
     assert optim_config({}, dlr).weights.finger == 1000.0  # DLR-HIT II's sets the finger term
+    assert optim_config({}, dlr).weights.normal == EnergyWeights().normal  # and leaves the normal term
     job = optim_config({"weights": {"finger": 5.0, "vote": 0.0}, "steps": 50}, dlr)
     assert (job.weights.finger, job.weights.vote, job.steps) == (5.0, 0.0, 50)
     assert optim_config({"weights": EnergyWeights(vote=0.5)}, dlr).weights.finger == 1000.0

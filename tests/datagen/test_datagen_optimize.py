@@ -143,15 +143,3 @@ def test_vote_term_switches_on_at_vote_start(leap):
     assert torch.equal(off.q, never.q) and torch.equal(off.wrist_pos, never.wrist_pos)  # never switched on
     assert not torch.equal(off.wrist_pos, late.wrist_pos)  # on for the last 10 steps
     assert "vote" in never.energies  # the final energies still report the term
-
-
-def test_leap_annotation_raises_the_normal_term_and_a_job_overrides_it(leap):
-    """LEAP's annotation sets the normal term's weight (its pinches roll the object when a fingertip touches with
-    its side; docs/datagen.md): the pipeline's optimiser settings carry it, a job's own weight wins, and a hand
-    without the hint keeps the default."""
-    from omnidex_core.datagen.pipeline import optim_config
-
-    assert optim_config({}, leap).weights.normal == 5.0 > EnergyWeights().normal
-    assert optim_config({"weights": {"normal": 1.0}}, leap).weights.normal == 1.0
-    dlr = registry().create("hands", "dlr_hit2")
-    assert optim_config({}, dlr).weights.normal == EnergyWeights().normal
