@@ -22,10 +22,10 @@ spheres, and the points nearest their surfaces are not the ones inside the box. 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
@@ -60,6 +60,10 @@ class OptimConfig(BaseModel):
     pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
     pen_ramp_start: float = Field(0.1, ge=0, le=1)
     weights: EnergyWeights = Field(default_factory=EnergyWeights)
+    weights_by_opposition: dict[Literal["pad", "side", "palm"], dict[str, float | bool]] = Field(
+        default_factory=dict, description="weights that replace ``weights``' for the grasps of one opposition, e.g. "
+        "{pad: {normal: 20}} (a strong normal term turns pinch pads to the object but costs palm and side grasps "
+        "their fingers; docs/datagen.md)")
     n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
                                  "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
                                  "hand between samples)")
@@ -88,6 +92,20 @@ class OptimConfig(BaseModel):
                                 "every pen_obj_rank_every steps)")
     sdf_resolution: int = Field(96, ge=8)
     seed: int = 0
+
+    @field_validator("weights_by_opposition")
+    @classmethod
+    def _known_weights(cls, v: dict) -> dict:
+        for opp, w in v.items():
+            EnergyWeights(**w)  # an unknown name or a negative value is an error here, not at the first grasp
+        return v
+
+    def for_opposition(self, opposition: str) -> "OptimConfig":
+        """These settings with ``weights_by_opposition[opposition]`` over ``weights``."""
+        over = self.weights_by_opposition.get(opposition)  # type: ignore[call-overload]
+        if not over:
+            return self
+        return self.model_copy(update={"weights": self.weights.model_copy(update=dict(over))})
 
 
 class ObjectGeometry:
@@ -297,7 +315,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     joints), ``total`` (B,) with the full weights, and two diagnostics in metres: ``pen_depth`` (deepest hand
     surface sample inside the object) and ``pen_obj_depth`` (deepest object sample inside the hand).
     ``geom`` (SDF + surface samples) may be passed in to share it across calls on the same object."""
-    cfg = cfg or OptimConfig()
+    cfg = (cfg or OptimConfig()).for_opposition(str(init.config.opposition))
     dt, dev = hand.dtype, hand.device
     geom = geom or object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev)
     B = init.q.shape[0]

@@ -263,25 +263,35 @@ def _object(dataset: str, name: str):
 
 def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
     """The optimiser's settings for ``hand``: the job's ``settings`` (GenerateConfig.optim) over the hand
-    annotation's ``datagen.weights`` over the defaults; weights that EnergyWeights rejects (an unknown name, a
-    negative value) are an error naming the hand."""
+    annotation's ``datagen`` hints over the defaults. Per opposition the order is defaults < hand ``weights`` < hand
+    ``weights_by_opposition`` < job ``weights`` < job ``weights_by_opposition``: a weight the job names replaces the
+    hand's in every opposition. Weights that EnergyWeights rejects (an unknown name, a negative value) are an error
+    naming the hand."""
     from pydantic import ValidationError
 
     from .configuration import DataGenError
     from .energies import EnergyWeights
     from .optimize import OptimConfig
 
-    hinted = dict(hand.annotation.datagen.weights)
-    try:
-        EnergyWeights(**hinted)
-    except ValidationError as e:
-        why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
-        raise DataGenError(f"hand {hand.name!r}: annotation datagen.weights: {why}") from None
-    if not hinted:
+    hints = hand.annotation.datagen
+    hinted = dict(hints.weights)
+    for where, w in [("weights", hinted)] + [(f"weights_by_opposition.{o}", dict(v))
+                                             for o, v in hints.weights_by_opposition.items()]:
+        try:
+            EnergyWeights(**w)
+        except ValidationError as e:
+            why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
+            raise DataGenError(f"hand {hand.name!r}: annotation datagen.{where}: {why}") from None
+    if not hinted and not hints.weights_by_opposition:
         return OptimConfig(**settings)
     job = settings.get("weights") or {}
     job = job.model_dump(exclude_unset=True) if isinstance(job, EnergyWeights) else dict(job)
-    return OptimConfig(**{**settings, "weights": {**hinted, **job}})
+    job_opp = dict(settings.get("weights_by_opposition") or {})
+    by_opp = {o: {k: x for k, x in v.items() if k not in job} for o, v in hints.weights_by_opposition.items()}
+    for o, v in job_opp.items():
+        by_opp[o] = {**by_opp.get(o, {}), **dict(v)}
+    return OptimConfig(**{**settings, "weights": {**hinted, **job},
+                          "weights_by_opposition": {o: v for o, v in by_opp.items() if v}})
 
 
 def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,

@@ -311,6 +311,9 @@ class DataGenHints(_Strict):
     weights: dict[str, float | bool] = Field(default_factory=dict, description="energy weights "
                                              "(omnidex_core.datagen.energies.EnergyWeights fields) used for this "
                                              "hand unless the job sets them")
+    weights_by_opposition: dict[Literal["pad", "side", "palm"], dict[str, float | bool]] = Field(
+        default_factory=dict, description="weights for the grasps of one opposition over ``weights`` (a weight the "
+        "job sets overrides these too)")
 
 
 PoseSpec = Union[dict[str, float], list[float]]

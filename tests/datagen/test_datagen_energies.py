@@ -240,12 +240,38 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
     job = optim_config({"weights": {"finger": 5.0, "vote": 0.0}, "steps": 50}, dlr)
     assert (job.weights.finger, job.weights.vote, job.steps) == (5.0, 0.0, 50)
     assert optim_config({"weights": EnergyWeights(vote=0.5)}, dlr).weights.finger == 1000.0
-    bad = SimpleNamespace(name="odd", annotation=SimpleNamespace(datagen=SimpleNamespace(weights={"fingers": 1.0})))
+    bad = SimpleNamespace(name="odd", annotation=SimpleNamespace(datagen=SimpleNamespace(weights={"fingers": 1.0},
+                                                                                        weights_by_opposition={})))
     with pytest.raises(DataGenError, match="'odd'.*datagen.weights.*fingers"):
         optim_config({}, bad)
     bad.annotation.datagen.weights = {"finger": -1.0}
     with pytest.raises(DataGenError, match="'odd'.*datagen.weights.*finger.*greater than or equal to 0"):
         optim_config({}, bad)
+    bad.annotation.datagen.weights = {}
+    bad.annotation.datagen.weights_by_opposition = {"side": {"normal": -2.0}}
+    with pytest.raises(DataGenError, match="'odd'.*datagen.weights_by_opposition.side.*normal"):
+        optim_config({}, bad)
+
+
+def test_per_opposition_weights_go_hand_global_then_hand_opposition_then_job():
+    from types import SimpleNamespace
+
+    from omnidex_core.datagen.pipeline import optim_config
+    from omnidex_core.hands.annotation import DataGenHints
+
+    hints = DataGenHints(weights={"normal": 5.0, "touch": 2.0},
+                         weights_by_opposition={"pad": {"normal": 20.0, "dfc": 3.0}})
+    hand = SimpleNamespace(name="h", annotation=SimpleNamespace(datagen=hints))
+    at = lambda cfg, opp, name: getattr(cfg.for_opposition(opp).weights, name)  # noqa: E731
+    cfg = optim_config({}, hand)
+    assert (at(cfg, "pad", "normal"), at(cfg, "palm", "normal"), at(cfg, "side", "normal")) == (20.0, 5.0, 5.0)
+    assert at(cfg, "pad", "touch") == 2.0 and at(cfg, "pad", "dfc") == 3.0
+    # a weight the job names replaces the hand's everywhere; the hand's other per-opposition weights stay
+    job = optim_config({"weights": {"normal": 1.0}}, hand)
+    assert (at(job, "pad", "normal"), at(job, "palm", "normal"), at(job, "pad", "dfc")) == (1.0, 1.0, 3.0)
+    # and the job's own per-opposition weights come last
+    job = optim_config({"weights": {"normal": 1.0}, "weights_by_opposition": {"side": {"normal": 7.0}}}, hand)
+    assert (at(job, "pad", "normal"), at(job, "side", "normal"), at(job, "palm", "normal")) == (1.0, 7.0, 1.0)
 
 
 def _rod_in_palm(hand, depth: float):

@@ -132,6 +132,27 @@ def test_vote_term_moves_a_pinch_across_a_part_boundary_onto_the_target_part(lea
     assert all({"thumb", "index"} <= set(f) for f in fingers[1.0])
 
 
+def test_opposition_weights_apply_to_the_grasps_of_that_opposition_only(leap, box):
+    from pydantic import ValidationError
+
+    init = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=2, noise=0.003, seed=0)
+    geom = object_geometry(box)
+    opp = init.config.opposition
+    other = next(o for o in ("pad", "side", "palm") if o != opp)
+    run = lambda **kw: optimise(leap, box, init, OptimConfig(steps=10, **kw), geom)  # noqa: E731
+    base, elsewhere = run(), run(weights_by_opposition={other: {"normal": 50.0}})
+    here, global_ = run(weights_by_opposition={opp: {"normal": 50.0}}), run(weights=EnergyWeights(normal=50.0))
+    assert torch.equal(base.q, elsewhere.q) and torch.equal(base.wrist_pos, elsewhere.wrist_pos)
+    assert not torch.equal(base.wrist_pos, here.wrist_pos)
+    # for this grasp's opposition the entry is exactly the global weight
+    assert torch.equal(here.wrist_pos, global_.wrist_pos) and torch.equal(here.q, global_.q)
+    assert torch.equal(here.energies["total"], global_.energies["total"])
+    with pytest.raises(ValidationError, match="nromal"):
+        OptimConfig(weights_by_opposition={"pad": {"nromal": 1.0}})
+    with pytest.raises(ValidationError, match="weights_by_opposition"):
+        OptimConfig(weights_by_opposition={"tip": {"normal": 1.0}})
+
+
 def test_vote_term_switches_on_at_vote_start(leap):
     asset = capped_box_asset(split_z=0.01)
     init = pinch_init(leap, asset, [0, 0, 0.004], [-1, 0, 0], [0, 0, -1], batch=2, noise=0.003, seed=0)
