@@ -7,7 +7,8 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or 
     HAND=leap_hifi ...                                            # another registered hand (default leap)
 
 The optimiser runs with what ``omnidex generate`` uses for the hand (``pipeline.optim_config``: ``OC`` over the hand
-annotation's ``datagen.weights`` over the defaults; LEAP: ``normal`` 5, DLR-HIT II: ``finger`` 1000).
+annotation's ``datagen`` weights over the defaults; LEAP: ``normal`` 5 and 30 for pad types, DLR-HIT II:
+``finger`` 1000). ``OC='dict(weights_by_opposition=dict(pad=dict(normal=30)))'`` sets a weight per opposition.
 
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
 direction), mean optimised penetration (hand samples in the object SDF), mean |sdf| per designated region and

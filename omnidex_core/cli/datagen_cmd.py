@@ -23,8 +23,16 @@ def optim_settings(steps: int | None, weights: dict[str, float], settings: dict 
     out: dict = dict(settings or {})
     if steps is not None:
         out["steps"] = steps
-    if weights:
-        out["weights"] = weights
+    flat = {k: v for k, v in (weights or {}).items() if "." not in k}
+    by_opp: dict[str, dict] = {}
+    for k, v in (weights or {}).items():
+        if "." in k:
+            opp, name = k.split(".", 1)
+            by_opp.setdefault(opp, {})[name] = v
+    if flat:
+        out["weights"] = flat
+    if by_opp:
+        out["weights_by_opposition"] = by_opp
     return out
 
 
@@ -61,12 +69,32 @@ def _parse_fields(items: list[str] | None, model: type, option: str, example: st
     return checked.model_dump(include=set(out))  # the fields' own types (vote_hold_designated=0 -> False)
 
 
+OPPOSITIONS = ("pad", "side", "palm")
+
+
 def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
-    """``["vote=1", "resist=10"]`` -> energy weights over the defaults, checked against ``EnergyWeights``."""
+    """``["vote=1", "resist=10", "pad.normal=30"]`` -> energy weights over the defaults, checked against
+    ``EnergyWeights``; ``OPPOSITION.NAME`` sets a weight for the grasps of one opposition only
+    (``OptimConfig.weights_by_opposition``; ``optim_settings`` splits them off)."""
     from ..datagen.energies import EnergyWeights
 
-    return _parse_fields(items, EnergyWeights, "--weight", "vote=1", tuple(EnergyWeights.model_fields),
-                         "energy term")
+    fields = tuple(EnergyWeights.model_fields)
+    plain, scoped = [], {o: [] for o in OPPOSITIONS}
+    for item in items or []:
+        head, dot, rest = item.partition("=")[0].partition(".")
+        if not dot:
+            plain.append(item)
+        elif head.strip() in scoped:
+            scoped[head.strip()].append(item.split(".", 1)[1])
+        else:
+            raise GenerateError(f"--weight {item!r}: unknown opposition {head.strip()!r}; known: "
+                                f"{', '.join(OPPOSITIONS)} (OPPOSITION.NAME=VALUE, e.g. --weight pad.normal=30)")
+    out = _parse_fields(plain, EnergyWeights, "--weight", "vote=1", fields, "energy term")
+    for opp, its in scoped.items():
+        out.update({f"{opp}.{k}": v for k, v in
+                    _parse_fields(its, EnergyWeights, f"--weight ({opp} grasps)", "normal=30", fields,
+                                  "energy term").items()})
+    return out
 
 
 def optim_fields() -> tuple[str, ...]:
@@ -170,7 +198,9 @@ def attach(app: typer.Typer) -> None:
                                       "planned grasps."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
                                                    "NAME=VALUE (repeatable), e.g. --weight vote=0 --weight resist=10 "
-                                                   "(fields of datagen.energies.EnergyWeights)."),
+                                                   "(fields of datagen.energies.EnergyWeights); OPPOSITION.NAME=VALUE "
+                                                   "for the grasps of one opposition (pad, side, palm), e.g. "
+                                                   "--weight pad.normal=30."),
         optim: Optional[list[str]] = typer.Option(None, "--optim", help="Optimiser setting over the defaults, "
                                                   "NAME=VALUE (repeatable), e.g. --optim vote_start=0.5 (numeric "
                                                   "fields of datagen.optimize.OptimConfig)."),

@@ -235,18 +235,20 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     out = tmp_path / "w"
     res = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--per-type", "1",
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
-                              "--weight", "vote=1", "--weight", "resist=2.5", "--optim", "vote_start=0.5",
-                              "--optim", "vote_local=128", "--contacts", "clear_keep=0.5", "--part-plan", "votes",
-                              "--json"])
+                              "--weight", "vote=1", "--weight", "resist=2.5", "--weight", "pad.normal=30",
+                              "--optim", "vote_start=0.5", "--optim", "vote_local=128", "--contacts", "clear_keep=0.5",
+                              "--part-plan", "votes", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
     assert params["sampler"] == {"contacts": {"clear_keep": 0.5}} and params["part_plan"] == "votes"
     assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
-                               "vote_local": 128}
+                               "vote_local": 128, "weights_by_opposition": {"pad": {"normal": 30.0}}}
     assert isinstance(params["optim"]["vote_local"], int)
     for opt, arg, words in (("--weight", "votes=1", ["unknown energy term", "'votes'", "vote"]),
                             ("--weight", "vote", ["NAME=VALUE"]), ("--weight", "vote=x", ["not a number"]),
                             ("--weight", "vote=-1", ["vote", "greater than or equal"]),
+                            ("--weight", "tip.normal=1", ["unknown opposition", "'tip'", "pad, side, palm"]),
+                            ("--weight", "side.nrm=1", ["side", "unknown energy term", "'nrm'"]),
                             ("--optim", "weights=1", ["unknown optimiser setting", "vote_start"]),
                             ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
                             ("--optim", "steps=2.5", ["--optim", "steps"]),

@@ -125,5 +125,7 @@ sim:
     - [pip_4, mcp_joint_3]
 # The normal term turns the designated pads to face the object: LEAP's fingertips otherwise touch with their sides
 # in pinches and roll the object past the fc test's 15 degrees while squeezing (optimiser benchmark set, 200 grasps:
-# normal 0.5 / 5 / 15 / 30 -> fc 59 / 62.5 / 64 / 69.5 %, realised fingers 93 / 92 / 85 / 82 %; docs/datagen.md).
-datagen: {weights: {normal: 5.0}}
+# normal 0.5 / 5 / 15 / 30 -> fc 59 / 62.5 / 64 / 69.5 %, realised fingers 93 / 92 / 85 / 82 %). Above 5 only the
+# pad types gain while palm and side types lose fingers, so pad grasps get 30 (pad 5 / 15 / 30 / 60 / 100 -> pad fc
+# 70 / 73 / 76 / 78 / 73 of 120, realised fingers 102 / 104 / 106 / 103 / 77; docs/datagen.md).
+datagen: {weights: {normal: 5.0}, weights_by_opposition: {pad: {normal: 30.0}}}
