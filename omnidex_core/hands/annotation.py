@@ -44,7 +44,8 @@ Format (YAML; every key is checked, unknown keys are errors)::
     pd_gains: {default: {kp: 3.0, kd: 0.1}, joints: {if_mcp: {kp: 4.0, kd: 0.1}}}
     limits: {th_axl: [-0.349, 2.094]}   # optional override of URDF limits (radians)
     sim: {friction: [1.0, 0.005, 0.0001], armature: 0.001, damping: 0.0, exclude_pairs: [[palm, if_px]]}
-    datagen: {weights: {finger: 1000}}  # optional: DataGen energy weights for this hand (EnergyWeights fields)
+    datagen: {weights: {finger: 1000},  # optional: DataGen energy weights for this hand (EnergyWeights fields)
+              weights_by_opposition: {pad: {normal: 30}}}  # and for the grasps of one opposition (pad/side/palm)
     defs: {pad: &pad {...}}         # ignored: a place for YAML anchors (``patch: *pad`` elsewhere)
 
 Parametric regions produce points exactly on the described surface with exact outward normals:

@@ -235,9 +235,11 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
     assert optim_config({}, leap).weights.finger == 0.0  # LEAP's annotation leaves the finger term off
     assert optim_config({}, leap).weights.normal == 5.0 > EnergyWeights().normal  # and raises the normal term
     assert optim_config({}, leap).for_opposition("pad").weights.normal == 30.0  # the more for pad grasps
-    assert optim_config({"weights": {"normal": 1.0}}, leap).weights.normal == 1.0  # which a job overrides
+    job = optim_config({"weights": {"normal": 1.0}}, leap)  # which a job overrides, for every opposition
+    assert job.weights.normal == job.for_opposition("pad").weights.normal == 1.0
     assert optim_config({}, dlr).weights.finger == 1000.0  # DLR-HIT II's sets the finger term
-    assert optim_config({}, dlr).weights.normal == EnergyWeights().normal  # and leaves the normal term
+    assert optim_config({}, dlr).weights.normal == 5.0  # and the normal term as LEAP's
+    assert optim_config({}, dlr).for_opposition("pad").weights.normal == 30.0
     job = optim_config({"weights": {"finger": 5.0, "vote": 0.0}, "steps": 50}, dlr)
     assert (job.weights.finger, job.weights.vote, job.steps) == (5.0, 0.0, 50)
     assert optim_config({"weights": EnergyWeights(vote=0.5)}, dlr).weights.finger == 1000.0
