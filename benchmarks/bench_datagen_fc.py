@@ -5,6 +5,7 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or 
     OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/bench_datagen_fc.py
     OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
     HAND=leap_hifi ...                                            # another registered hand (default leap)
+    HS='dict(edge_spacing=0.004)' ...                             # the hand annotation's surface_samples
 
 The optimiser runs with what ``omnidex generate`` uses for the hand (``pipeline.optim_config``: ``OC`` over the hand
 annotation's ``datagen`` weights over the defaults; LEAP: ``normal`` 5 and 30 for pad types, DLR-HIT II:
@@ -20,6 +21,7 @@ friction-cone wrench residual (``energies["wrench"]``).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 import warnings
@@ -38,6 +40,7 @@ from omnidex_core.datagen.optimize import object_geometry, optimise  # noqa: E40
 from omnidex_core.datagen.pipeline import optim_config  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
+from omnidex_core.hands import HandModel  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
 from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
@@ -45,6 +48,10 @@ from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
 
 def main() -> None:
     hand = registry().create("hands", os.environ.get("HAND", "leap"))
+    if os.environ.get("HS"):  # the hand annotation's surface_samples, e.g. HS='dict(edge_spacing=0.004)'
+        ann = hand.annotation
+        ss = ann.surface_samples.model_copy(update=eval(os.environ["HS"]))
+        hand = HandModel(dataclasses.replace(hand.description, annotation=ann.model_copy(update={"surface_samples": ss})))
     lib = registry().create("objects", "builtin")
     objs = os.environ.get("OBJS", "bottle_001,mug_000").split(",")
     types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))

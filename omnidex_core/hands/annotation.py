@@ -280,6 +280,10 @@ class SurfaceSamples(_Strict):
     default: int = Field(64, ge=0)
     links: dict[str, int] = Field(default_factory=dict)
     seed: int = 0
+    edge_spacing: float = Field(0.0, ge=0, description="m: also samples along every edge and at every corner of the "
+                                "collision geometry (box edges, cylinder rims, hull edges and vertices), at most this "
+                                "far apart (0 = off). A link's corner pressing into the object lies between the "
+                                "area-spread samples, so the hand-into-object penetration term does not see it")
 
 
 class Gains(_Strict):

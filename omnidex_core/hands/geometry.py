@@ -16,7 +16,7 @@ from functools import lru_cache
 
 from .urdf import Geom
 
-__all__ = ["sample_surface", "signed_distance_np", "covering_spheres", "geom_trimesh", "primitive_table",
+__all__ = ["sample_surface", "edge_samples", "signed_distance_np", "covering_spheres", "geom_trimesh", "primitive_table",
            "hull_table", "signed_distance_torch", "hull_distance_torch"]
 
 
@@ -168,6 +168,73 @@ def sample_surface(geoms: tuple[Geom, ...] | list[Geom], n: int, seed: int = 0) 
     p, nr = np.concatenate(pts), np.concatenate(nrms)
     idx = np.sort(rng.permutation(len(p))[:n])
     return p[idx], nr[idx]
+
+
+def _edge_points(a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:
+    """Points along the segments a -> b (E, 3), both ends included, at most ``spacing`` apart: (E, k, 3)."""
+    k = max(2, int(math.ceil(float(np.linalg.norm(b - a, axis=-1).max(initial=0.0)) / spacing)) + 1)
+    t = np.linspace(0.0, 1.0, k)[None, :, None]
+    return a[:, None] + t * (b - a)[:, None]
+
+
+def _edges_one(g: Geom, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points along the edges of one primitive (box edges and corners, cylinder rims, hull edges and vertices) and
+    the mean of the adjacent faces' normals, in the link frame; a sphere has none."""
+    if g.kind == "box":
+        h = np.asarray(g.params, dtype=float) / 2
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
+        pairs = [(i, j) for i in range(8) for j in range(i + 1, 8) if np.abs(corners[i] - corners[j]).sum() == 2]
+        seg = _edge_points(corners[[i for i, _ in pairs]] * h, corners[[j for _, j in pairs]] * h, spacing)
+        p = seg.reshape(-1, 3)
+        # on an edge two coordinates sit at the box's faces: the normal is the mean of those faces' normals
+        at_face = np.isclose(np.abs(p), h, rtol=0, atol=1e-12)
+        nrm = np.where(at_face, np.sign(p), 0.0)
+    elif g.kind == "cylinder":
+        r, hl = g.params[0], g.params[1] / 2
+        k = max(8, int(math.ceil(2 * math.pi * r / spacing)))
+        th = np.linspace(0, 2 * math.pi, k, endpoint=False)
+        ring = np.stack([r * np.cos(th), r * np.sin(th)], 1)
+        p = np.concatenate([np.concatenate([ring, np.full((k, 1), s * hl)], 1) for s in (1.0, -1.0)])
+        nrm = np.concatenate([np.concatenate([ring / r, np.full((k, 1), s)], 1) for s in (1.0, -1.0)])
+    elif g.kind == "sphere":
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    else:
+        hull = _hull(g.mesh, tuple(g.params))
+        v, fn = np.asarray(hull.vertices, dtype=float), np.asarray(hull.face_normals, dtype=float)
+        # sharp edges only: a hull of a rounded mesh has many nearly flat ones
+        adj = np.asarray(hull.face_adjacency)
+        sharp = np.einsum("ei,ei->e", fn[adj[:, 0]], fn[adj[:, 1]]) < math.cos(math.radians(20))
+        ev = np.asarray(hull.face_adjacency_edges)[sharp]
+        seg = _edge_points(v[ev[:, 0]], v[ev[:, 1]], spacing)
+        p = np.concatenate([seg.reshape(-1, 3), v])
+        en = fn[adj[sharp, 0]] + fn[adj[sharp, 1]]
+        nrm = np.concatenate([np.repeat(en, seg.shape[1], 0), np.asarray(hull.vertex_normals, dtype=float)])
+    nrm = nrm / np.linalg.norm(nrm, axis=1, keepdims=True).clip(1e-12)
+    R, t = g.T_link_geom[:3, :3], g.T_link_geom[:3, 3]
+    return p @ R.T + t, nrm @ R.T
+
+
+def edge_samples(geoms: tuple[Geom, ...] | list[Geom], spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points (n, 3) and outward normals along the edges and at the corners of the union of ``geoms`` (link frame),
+    at most ``spacing`` apart along each edge: where a hand link's box corner or rim presses into a flat or convex
+    object, the deepest point of the link is one of these, and area-spread samples (:func:`sample_surface`)
+    leave it between them. Points inside another primitive of the link are dropped; duplicates (shared corners)
+    merged. Deterministic."""
+    if spacing <= 0 or not geoms:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    pts, nrms = [], []
+    for g in geoms:
+        p, nr = _edges_one(g, spacing)
+        others = [o for o in geoms if o is not g]
+        if len(p) and others:
+            keep = signed_distance_np(others, p + 1e-5 * nr) > 0
+            p, nr = p[keep], nr[keep]
+        pts.append(p)
+        nrms.append(nr)
+    p, nr = np.concatenate(pts), np.concatenate(nrms)
+    _, first = np.unique(np.round(p / 1e-7).astype(np.int64), axis=0, return_index=True)
+    first = np.sort(first)
+    return p[first], nr[first]
 
 
 def covering_spheres(geoms: tuple[Geom, ...] | list[Geom]) -> list[tuple[np.ndarray, float]]:

@@ -23,8 +23,8 @@ import torch
 from .annotation import REGION_KINDS, HandAnnotation
 from .description import HandDescription, load_description
 from .errors import HandShapeError
-from .geometry import (covering_spheres, hull_distance_torch, hull_table, primitive_table, sample_surface,
-                       signed_distance_torch)
+from .geometry import (covering_spheres, edge_samples, hull_distance_torch, hull_table, primitive_table,
+                       sample_surface, signed_distance_torch)
 from .rotation import as_rotation_matrix
 
 __all__ = ["HandModel", "HandState", "HandMeta", "ContactRegion", "load_hand"]
@@ -180,6 +180,9 @@ class HandModel:
         for li, ln in enumerate(link_names):
             n = ss.links.get(ln, ss.default)
             p, nr = sample_surface(urdf.links[ln].collisions, n, seed=ss.seed + li)
+            if ss.edge_spacing > 0 and n > 0:
+                pe, ne = edge_samples(urdf.links[ln].collisions, ss.edge_spacing)
+                p, nr = np.concatenate([p, pe]), np.concatenate([nr, ne])
             if len(p):
                 s_pts.append(p)
                 s_nrm.append(nr)
