@@ -10,6 +10,8 @@ Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or 
 The optimiser runs with what ``omnidex generate`` uses for the hand (``pipeline.optim_config``: ``OC`` over the hand
 annotation's ``datagen`` weights over the defaults; LEAP: ``normal`` 5 and 30 for pad types, DLR-HIT II:
 ``finger`` 1000). ``OC='dict(weights_by_opposition=dict(pad=dict(normal=30)))'`` sets a weight per opposition.
+The states likewise (``pipeline.states_config``: ``SC`` over the annotation's ``datagen.states``), e.g.
+``SC='dict(squeeze_force_by_opposition=dict(pad=4))'``.
 
 Per row: fc successes, one char per grasp ('.' held, 'P' pregrasp prefilter failed, else the first failing
 direction), mean optimised penetration (hand samples in the object SDF), mean |sdf| per designated region and
@@ -37,9 +39,9 @@ from omnidex_core.datagen.configuration import f_config  # noqa: E402
 from omnidex_core.datagen.contacts import sample_primary_contacts  # noqa: E402
 from omnidex_core.datagen.initial import sample_initial_poses  # noqa: E402
 from omnidex_core.datagen.optimize import object_geometry, optimise  # noqa: E402
-from omnidex_core.datagen.pipeline import optim_config  # noqa: E402
+from omnidex_core.datagen.pipeline import optim_config, states_config  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
-from omnidex_core.datagen.states import StatesConfig, derive_states  # noqa: E402
+from omnidex_core.datagen.states import derive_states  # noqa: E402
 from omnidex_core.hands import HandModel  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
@@ -57,7 +59,7 @@ def main() -> None:
     types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))
     B = int(os.environ.get("B", 4))
     oc, sc = eval(os.environ.get("OC", "{}")), eval(os.environ.get("SC", "{}"))
-    optim = optim_config(oc, hand)
+    optim, states_cfg = optim_config(oc, hand), states_config(sc, hand)
     proto = get_protocol("fc")
     tot = ok = match = 0
     pens: list[float] = []
@@ -83,7 +85,7 @@ def main() -> None:
             t0 = time.perf_counter()
             res = optimise(hand, asset, init, optim, geom)
             t_opt += time.perf_counter() - t0
-            batch = derive_states(hand, asset, res, StatesConfig(**sc))
+            batch = derive_states(hand, asset, res, states_cfg)
             sem = realised_semantics(hand, asset, batch)
             marks = []
             row_match = 0

@@ -30,7 +30,8 @@ def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import optim_from_text, parse_contacts, resolve_objects, resolve_types
+    from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_contacts, parse_states, resolve_objects,
+                                              resolve_types)
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
@@ -54,6 +55,8 @@ def main() -> None:
                     "use the sampler's predicted votes (GenerateConfig.part_plan)")
     ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=1' "
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
+    ap.add_argument("--states", default="", help="pregrasp / squeeze settings over the defaults, e.g. "
+                    "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
@@ -63,7 +66,8 @@ def main() -> None:
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=not args.random_parts, part_plan=args.part_plan, settle=args.settle,
                          sampler={"contacts": c} if (c := parse_contacts([kv for kv in args.contacts.split(",")
-                                                                           if kv.strip()])) else {})
+                                                                           if kv.strip()])) else {},
+                         states=parse_states([kv for kv in args.states.split(",") if kv.strip()]))
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers)
     wall = time.perf_counter() - t0

@@ -121,6 +121,40 @@ def parse_contacts(items: list[str] | None) -> dict[str, float | int]:
                          tuple(ContactSamplerConfig.model_fields), "AC-Sampler setting")
 
 
+def parse_states(items: list[str] | None) -> dict:
+    """``["squeeze_force=6", "pad.squeeze_force=4"]`` -> pregrasp / squeeze settings over the defaults
+    (``GenerateConfig.states``), checked by ``StatesConfig``: its numeric fields, and ``OPPOSITION.squeeze_force``
+    for the grasps of one opposition (``StatesConfig.squeeze_force_by_opposition``)."""
+    from ..datagen.states import StatesConfig
+
+    fields = tuple(n for n, f in StatesConfig.model_fields.items() if f.annotation in (int, float))
+    plain, scoped = [], {}
+    for item in items or []:
+        head, dot, rest = item.partition("=")[0].partition(".")
+        if not dot:
+            plain.append(item)
+        elif head.strip() in OPPOSITIONS and rest.strip() == "squeeze_force":
+            scoped[head.strip()] = item.partition("=")[2]
+        else:
+            raise GenerateError(f"--states {item!r}: only the squeeze force is set per opposition, as "
+                                f"OPPOSITION.squeeze_force=VALUE with OPPOSITION one of {', '.join(OPPOSITIONS)} "
+                                "(e.g. --states pad.squeeze_force=4)")
+    out = _parse_fields(plain, StatesConfig, "--states", "squeeze_force=6", fields, "pregrasp / squeeze setting")
+    if scoped:
+        by = {}
+        for opp, value in scoped.items():
+            try:
+                by[opp] = float(value)
+            except ValueError:
+                raise GenerateError(f"--states {opp}.squeeze_force={value}: {value!r} is not a number") from None
+        try:
+            StatesConfig(squeeze_force_by_opposition=by)
+        except ValueError as e:
+            raise GenerateError(f"--states: {e}") from None
+        out["squeeze_force_by_opposition"] = by
+    return out
+
+
 def optim_from_text(steps: int | None, weights: str, settings: str) -> dict:
     """``optim_settings`` from comma-separated ``NAME=VALUE`` lists (the benchmarks' ``--weights`` / ``--optim``
     form), e.g. ``optim_from_text(None, "vote=0,resist=10", "vote_start=0.5")``."""
@@ -208,6 +242,10 @@ def attach(app: typer.Typer) -> None:
                                                      "defaults, NAME=VALUE (repeatable), e.g. --contacts "
                                                      "clear_keep=0.5 (fields of datagen.contacts."
                                                      "ContactSamplerConfig)."),
+        states: Optional[list[str]] = typer.Option(None, "--states", help="Pregrasp / squeeze setting over the "
+                                                   "defaults, NAME=VALUE (repeatable; numeric fields of "
+                                                   "datagen.states.StatesConfig), OPPOSITION.squeeze_force=VALUE "
+                                                   "for one opposition, e.g. --states pad.squeeze_force=4."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
@@ -231,7 +269,8 @@ def attach(app: typer.Typer) -> None:
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
                              part_plan=part_plan,
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
-                             sampler={"contacts": c} if (c := parse_contacts(contacts)) else {})
+                             sampler={"contacts": c} if (c := parse_contacts(contacts)) else {},
+                             states=parse_states(states))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validation_table
 from ..dataset.store import DatasetStore
@@ -68,6 +68,17 @@ class GenerateConfig(BaseModel):
         "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
         "docs/datagen.md, \"Planning by the predicted vote\")")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
+    states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings over the "
+                                   "defaults (datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
+                                   "{pad: 4}})")
+
+    @field_validator("states")
+    @classmethod
+    def _known_states(cls, v: dict[str, Any]) -> dict[str, Any]:
+        from .states import StatesConfig
+
+        StatesConfig(**v)  # an unknown field or a bad value is an error here, not in a worker
+        return v
 
     @model_validator(mode="after")
     def _settle_needs_a_simulator(self) -> "GenerateConfig":
@@ -294,6 +305,28 @@ def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
                           "weights_by_opposition": {o: v for o, v in by_opp.items() if v}})
 
 
+def states_config(settings: dict[str, Any], hand) -> "StatesConfig":
+    """The pregrasp / squeeze settings for ``hand``: the job's ``settings`` (GenerateConfig.states) over the hand
+    annotation's ``datagen.states`` over the defaults. ``squeeze_force_by_opposition`` entries merge per
+    opposition, and a ``squeeze_force`` the job sets replaces the hand's per-opposition ones (as for the energy
+    weights, ``optim_config``). Settings that StatesConfig rejects are an error naming the hand."""
+    from pydantic import ValidationError
+
+    from .configuration import DataGenError
+    from .states import StatesConfig
+
+    hinted = dict(hand.annotation.datagen.states)
+    try:
+        StatesConfig(**hinted)
+    except ValidationError as e:
+        why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
+        raise DataGenError(f"hand {hand.name!r}: annotation datagen.states: {why}") from None
+    key = "squeeze_force_by_opposition"
+    by_opp = {} if "squeeze_force" in settings else dict(hinted.get(key) or {})
+    by_opp.update(settings.get(key) or {})
+    return StatesConfig(**{**hinted, **settings, key: by_opp})
+
+
 def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,
                 timings: dict[str, float]):
     """Configuration -> contacts -> initial poses -> optimisation, for the job's method. Returns (config, res)."""
@@ -343,7 +376,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
         return UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None, seconds=timings,
                           error=f"{type(exc).__name__}: {exc}")
     t = time.perf_counter()
-    batch = derive_states(hand, asset, res)
+    batch = derive_states(hand, asset, res, states_config(cfg.states, hand))
     sem = realised_semantics(hand, asset, batch)
     if cfg.settle and cfg.sim:
         from ..sim import FCProtocol, SimScene

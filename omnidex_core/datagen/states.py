@@ -25,7 +25,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Literal
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .energies import hand_object_depth, nearest_by_spheres, object_sdf, region_contacts, region_point_index
 from .types import GraspBatch, OptimResult
@@ -45,7 +45,7 @@ class StatesConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     squeeze_mode: Literal["cone", "force", "depth"] = "cone"
-    squeeze_force: float = Field(8.0, ge=0, description="mean contact force of the squeeze (N), force mode")
+    squeeze_force: float = Field(8.0, ge=0, description="mean contact force of the squeeze (N), cone and force modes")
     squeeze_mu: float = Field(0.5, ge=0, description="cone mode: friction coefficient the equilibrium forces may "
                               "use (below the simulators' 0.6, a margin)")
     squeeze_depth: float = Field(0.015, ge=0, description="contacts pushed this far into the object (m), depth mode")
@@ -80,6 +80,22 @@ class StatesConfig(BaseModel):
     touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
+    squeeze_force_by_opposition: dict[Literal["pad", "side", "palm"], float] = Field(
+        default_factory=dict, description="squeeze_force for the grasps of one opposition, e.g. {pad: 4} (LEAP's "
+        "optimiser benchmark set: pad fc 76 -> 82 of 120 at 4 N, palm 39 -> 33 of 44; docs/datagen.md)")
+
+    @field_validator("squeeze_force_by_opposition")
+    @classmethod
+    def _non_negative(cls, v: dict) -> dict:
+        for opp, f in v.items():
+            if f < 0:
+                raise ValueError(f"squeeze_force_by_opposition.{opp}: {f} is negative")
+        return v
+
+    def for_opposition(self, opposition: str) -> "StatesConfig":
+        """These settings with ``squeeze_force_by_opposition[opposition]`` as the squeeze force."""
+        f = self.squeeze_force_by_opposition.get(opposition)  # type: ignore[call-overload]
+        return self if f is None else self.model_copy(update={"squeeze_force": f})
 
 
 def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
@@ -211,10 +227,10 @@ def derive_states(hand: "HandModel", asset: "ObjectAsset", res: OptimResult, cfg
                   ) -> GraspBatch:
     """Pregrasp, grasp and squeeze qpos (B, 7 + n_dof) for optimised grasps (``res.init`` must be set: its
     target regions / points pick the contacts and its ``active_joints`` the joints that move)."""
-    cfg = cfg or StatesConfig()
     init = res.init
     if init is None:
         raise ValueError("derive_states needs OptimResult.init (the InitialPoses the grasps were optimised from)")
+    cfg = (cfg or StatesConfig()).for_opposition(str(init.config.opposition))
     sdf = asset.sdf(resolution=cfg.sdf_resolution, device=hand.device)
     pos, R, q = res.wrist_pos, res.wrist_rot, res.q
     active = init.active_joints.to(hand.device).bool()

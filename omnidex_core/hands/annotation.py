@@ -45,7 +45,8 @@ Format (YAML; every key is checked, unknown keys are errors)::
     limits: {th_axl: [-0.349, 2.094]}   # optional override of URDF limits (radians)
     sim: {friction: [1.0, 0.005, 0.0001], armature: 0.001, damping: 0.0, exclude_pairs: [[palm, if_px]]}
     datagen: {weights: {finger: 1000},  # optional: DataGen energy weights for this hand (EnergyWeights fields)
-              weights_by_opposition: {pad: {normal: 30}}}  # and for the grasps of one opposition (pad/side/palm)
+              weights_by_opposition: {pad: {normal: 30}},  # and for the grasps of one opposition (pad/side/palm)
+              states: {squeeze_force_by_opposition: {pad: 4}}}  # pregrasp / squeeze settings (StatesConfig)
     defs: {pad: &pad {...}}         # ignored: a place for YAML anchors (``patch: *pad`` elsewhere)
 
 Parametric regions produce points exactly on the described surface with exact outward normals:
@@ -319,6 +320,9 @@ class DataGenHints(_Strict):
     weights_by_opposition: dict[Literal["pad", "side", "palm"], dict[str, float | bool]] = Field(
         default_factory=dict, description="weights for the grasps of one opposition over ``weights`` (a weight the "
         "job sets overrides these too)")
+    states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings "
+                                   "(omnidex_core.datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
+                                   "{pad: 4}}) used for this hand unless the job sets them")
 
 
 PoseSpec = Union[dict[str, float], list[float]]

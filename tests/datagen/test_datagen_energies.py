@@ -277,6 +277,30 @@ def test_per_opposition_weights_go_hand_global_then_hand_opposition_then_job():
     assert (at(job, "pad", "normal"), at(job, "side", "normal"), at(job, "palm", "normal")) == (1.0, 7.0, 1.0)
 
 
+def test_squeeze_settings_go_hand_then_job_and_bad_hand_ones_name_the_hand():
+    from types import SimpleNamespace
+
+    from omnidex_core.datagen.configuration import DataGenError
+    from omnidex_core.datagen.pipeline import states_config
+    from omnidex_core.hands.annotation import DataGenHints
+
+    def hand(**states):
+        return SimpleNamespace(name="h", annotation=SimpleNamespace(datagen=DataGenHints(states=states)))
+
+    force = lambda cfg, opp: cfg.for_opposition(opp).squeeze_force  # noqa: E731
+    assert force(states_config({}, hand()), "pad") == 8.0  # the default
+    h = hand(squeeze_force_by_opposition={"pad": 4.0}, backoff=0.01)
+    cfg = states_config({}, h)
+    assert (force(cfg, "pad"), force(cfg, "palm"), cfg.backoff) == (4.0, 8.0, 0.01)
+    # the job's per-opposition entries merge with the hand's; a squeeze force the job sets replaces the hand's
+    cfg = states_config({"squeeze_force_by_opposition": {"palm": 6.0}}, h)
+    assert (force(cfg, "pad"), force(cfg, "palm"), force(cfg, "side")) == (4.0, 6.0, 8.0)
+    cfg = states_config({"squeeze_force": 5.0}, h)
+    assert (force(cfg, "pad"), force(cfg, "palm")) == (5.0, 5.0)
+    with pytest.raises(DataGenError, match="hand 'h'.*datagen.states.*squeeze_forse"):
+        states_config({}, hand(squeeze_forse=1.0))
+
+
 def _rod_in_palm(hand, depth: float):
     """The open hand at the origin and a 2 mm x 2 mm x 2 cm rod lying ``depth`` metres under its palm's surface,
     along the palm (an ObjectAsset, its mesh)."""

@@ -15,7 +15,7 @@ from omnidex_core.datagen.energies import (EnergyWeights, object_sdf, penetratio
                                            penetration_object_into_hand, region_contacts, region_point_index)
 from omnidex_core.datagen.optimize import OptimConfig, grasp_energies, object_geometry, optimise
 from omnidex_core.datagen.semantics import realised_semantics, state_from_qpos
-from omnidex_core.datagen.states import derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
+from omnidex_core.datagen.states import StatesConfig, derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from omnidex_core.hands.rotation import rot6d_to_matrix
 from omnidex_core.plugins import registry
 
@@ -80,6 +80,22 @@ def test_pregrasp_is_clear_and_squeeze_is_closed_further(leap, box, box_run):
     assert torch.equal(batch.squeeze[:, 7:][:, fixed], batch.grasp[:, 7:][:, fixed])
     opened = contact_sdf(batch.pregrasp) - contact_sdf(batch.grasp)  # opened away from it
     assert (opened > 0.002).all() and (opened.mean(-1) > 0.005).all()
+
+
+def test_squeeze_force_by_opposition_sets_the_squeeze_of_that_opposition_only(leap, box, box_run):
+    init, _, res, batch = box_run
+    assert init.config.opposition == "pad"
+    soft = derive_states(leap, box, res, StatesConfig(squeeze_force=4.0))
+    assert not torch.allclose(soft.squeeze, batch.squeeze)  # a softer squeeze closes less far
+    assert torch.equal(soft.grasp, batch.grasp) and torch.equal(soft.pregrasp, batch.pregrasp)
+    by_pad = derive_states(leap, box, res, StatesConfig(squeeze_force_by_opposition={"pad": 4.0}))
+    assert torch.equal(by_pad.squeeze, soft.squeeze)
+    by_palm = derive_states(leap, box, res, StatesConfig(squeeze_force_by_opposition={"palm": 4.0}))
+    assert torch.equal(by_palm.squeeze, batch.squeeze)
+    with pytest.raises(ValueError, match="squeeze_force_by_opposition.pad"):
+        StatesConfig(squeeze_force_by_opposition={"pad": -1.0})
+    with pytest.raises(ValueError):
+        StatesConfig(squeeze_force_by_opposition={"tip": 4.0})
 
 
 def _fc_successes(hand, asset, batch, pieces):

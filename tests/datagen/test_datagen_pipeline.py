@@ -230,6 +230,14 @@ def test_generate_cli_and_metrics(tmp_path, monkeypatch):
     assert bad.exit_code == 2 and "Prismatic 4 Finger" in bad.stderr and "not feasible" in bad.stderr
 
 
+def test_job_states_are_checked_when_the_job_is_made():
+    assert _cfg(states={"squeeze_force_by_opposition": {"pad": 4.0}}).states["squeeze_force_by_opposition"]
+    with pytest.raises(ValueError, match="squeeze_forse"):
+        _cfg(states={"squeeze_forse": 4.0})
+    with pytest.raises(ValueError, match="squeeze_force_by_opposition"):
+        _cfg(states={"squeeze_force_by_opposition": {"pad": -4.0}})
+
+
 def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_path, monkeypatch):
     monkeypatch.delenv("OMNIDEX_CONFIG", raising=False)
     out = tmp_path / "w"
@@ -237,10 +245,12 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
                               "--weight", "vote=1", "--weight", "resist=2.5", "--weight", "pad.normal=30",
                               "--optim", "vote_start=0.5", "--optim", "vote_local=128", "--contacts", "clear_keep=0.5",
-                              "--part-plan", "votes", "--json"])
+                              "--part-plan", "votes", "--states", "pad.squeeze_force=4", "--states",
+                              "squeeze_force=6", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
     assert params["sampler"] == {"contacts": {"clear_keep": 0.5}} and params["part_plan"] == "votes"
+    assert params["states"] == {"squeeze_force": 6.0, "squeeze_force_by_opposition": {"pad": 4.0}}
     assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
                                "vote_local": 128, "weights_by_opposition": {"pad": {"normal": 30.0}}}
     assert isinstance(params["optim"]["vote_local"], int)
@@ -254,7 +264,11 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--optim", "steps=2.5", ["--optim", "steps"]),
                             ("--contacts", "clear=1", ["unknown AC-Sampler setting", "clear_keep"]),
                             ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"]),
-                            ("--part-plan", "best", ["--part-plan", "'best'", "match"])):
+                            ("--part-plan", "best", ["--part-plan", "'best'", "match"]),
+                            ("--states", "squeeze=1", ["unknown pregrasp / squeeze setting", "squeeze_force"]),
+                            ("--states", "pad.backoff=0.01", ["per opposition", "pad.squeeze_force"]),
+                            ("--states", "tip.squeeze_force=1", ["per opposition", "pad, side, palm"]),
+                            ("--states", "side.squeeze_force=-1", ["--states", "negative"])):
         bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
                                   str(tmp_path / "bad"), opt, arg])
         assert bad.exit_code == 2, bad.output
