@@ -81,8 +81,9 @@ class StatesConfig(BaseModel):
                                          "from the surface after optimisation get no squeeze force and are left "
                                          "out of the force balance (None = every designated contact presses)")
     squeeze_force_by_opposition: dict[Literal["pad", "side", "palm"], float] = Field(
-        default_factory=dict, description="squeeze_force for the grasps of one opposition, e.g. {pad: 4} (LEAP's "
-        "optimiser benchmark set: pad fc 76 -> 82 of 120 at 4 N, palm 39 -> 33 of 44; docs/datagen.md)")
+        default_factory=dict, description="squeeze_force for the grasps of one opposition, e.g. {pad: 4} (LEAP at "
+        "{pad: 4, side: 4}: +7 of 200 on the optimiser benchmark set, but fc 53.4 -> 49.2 % on the README's "
+        "5-object run; docs/datagen.md, 'Squeeze force per opposition')")
 
     @field_validator("squeeze_force_by_opposition")
     @classmethod
