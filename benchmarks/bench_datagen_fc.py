@@ -53,7 +53,9 @@ def main() -> None:
     if os.environ.get("HS"):  # the hand annotation's surface_samples, e.g. HS='dict(edge_spacing=0.004)'
         ann = hand.annotation
         ss = ann.surface_samples.model_copy(update=eval(os.environ["HS"]))
+        n_area = hand.n_surface_samples
         hand = HandModel(dataclasses.replace(hand.description, annotation=ann.model_copy(update={"surface_samples": ss})))
+        print(f"hand surface samples: {n_area} -> {hand.n_surface_samples} (HS={os.environ['HS']})")
     lib = registry().create("objects", "builtin")
     objs = os.environ.get("OBJS", "bottle_001,mug_000").split(",")
     types = eval(os.environ.get("TYPES", "[1,3,7,9,11,12,14,16,19,27,32]"))

@@ -72,6 +72,25 @@ def _parse_fields(items: list[str] | None, model: type, option: str, example: st
 OPPOSITIONS = ("pad", "side", "palm")
 
 
+def _split_by_opposition(items: list[str] | None, option: str, example: str
+                         ) -> tuple[list[str], dict[str, list[str]]]:
+    """``NAME=VALUE`` items and ``OPPOSITION.NAME=VALUE`` ones (the latter without their prefix, per opposition);
+    an unknown opposition is an error naming the option."""
+    plain: list[str] = []
+    scoped: dict[str, list[str]] = {o: [] for o in OPPOSITIONS}
+    for item in items or []:
+        head, dot, _ = item.partition("=")[0].partition(".")
+        if not dot:
+            plain.append(item)
+        elif head.strip() in scoped:
+            scoped[head.strip()].append(item.split(".", 1)[1])
+        else:
+            raise GenerateError(f"{option} {item!r}: unknown opposition {head.strip()!r}; known: "
+                                f"{', '.join(OPPOSITIONS)} (set per opposition as OPPOSITION.NAME=VALUE, e.g. "
+                                f"{option} {example})")
+    return plain, scoped
+
+
 def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
     """``["vote=1", "resist=10", "pad.normal=30"]`` -> energy weights over the defaults, checked against
     ``EnergyWeights``; ``OPPOSITION.NAME`` sets a weight for the grasps of one opposition only
@@ -79,16 +98,7 @@ def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
     from ..datagen.energies import EnergyWeights
 
     fields = tuple(EnergyWeights.model_fields)
-    plain, scoped = [], {o: [] for o in OPPOSITIONS}
-    for item in items or []:
-        head, dot, rest = item.partition("=")[0].partition(".")
-        if not dot:
-            plain.append(item)
-        elif head.strip() in scoped:
-            scoped[head.strip()].append(item.split(".", 1)[1])
-        else:
-            raise GenerateError(f"--weight {item!r}: unknown opposition {head.strip()!r}; known: "
-                                f"{', '.join(OPPOSITIONS)} (OPPOSITION.NAME=VALUE, e.g. --weight pad.normal=30)")
+    plain, scoped = _split_by_opposition(items, "--weight", "pad.normal=30")
     out = _parse_fields(plain, EnergyWeights, "--weight", "vote=1", fields, "energy term")
     for opp, its in scoped.items():
         out.update({f"{opp}.{k}": v for k, v in
@@ -128,25 +138,20 @@ def parse_states(items: list[str] | None) -> dict:
     from ..datagen.states import StatesConfig
 
     fields = tuple(n for n, f in StatesConfig.model_fields.items() if f.annotation in (int, float))
-    plain, scoped = [], {}
-    for item in items or []:
-        head, dot, rest = item.partition("=")[0].partition(".")
-        if not dot:
-            plain.append(item)
-        elif head.strip() in OPPOSITIONS and rest.strip() == "squeeze_force":
-            scoped[head.strip()] = item.partition("=")[2]
-        else:
-            raise GenerateError(f"--states {item!r}: only the squeeze force is set per opposition, as "
-                                f"OPPOSITION.squeeze_force=VALUE with OPPOSITION one of {', '.join(OPPOSITIONS)} "
-                                "(e.g. --states pad.squeeze_force=4)")
+    plain, scoped = _split_by_opposition(items, "--states", "pad.squeeze_force=4")
     out = _parse_fields(plain, StatesConfig, "--states", "squeeze_force=6", fields, "pregrasp / squeeze setting")
-    if scoped:
-        by = {}
-        for opp, value in scoped.items():
+    by = {}
+    for opp, its in scoped.items():
+        for item in its:
+            name, _, value = item.partition("=")
+            if name.strip() != "squeeze_force":
+                raise GenerateError(f"--states '{opp}.{item}': only the squeeze force is set per opposition, as "
+                                    f"{opp}.squeeze_force=VALUE")
             try:
                 by[opp] = float(value)
             except ValueError:
-                raise GenerateError(f"--states {opp}.squeeze_force={value}: {value!r} is not a number") from None
+                raise GenerateError(f"--states {opp}.{item}: {value!r} is not a number") from None
+    if by:
         try:
             StatesConfig(squeeze_force_by_opposition=by)
         except ValueError as e:

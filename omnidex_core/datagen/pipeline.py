@@ -272,15 +272,26 @@ def _object(dataset: str, name: str):
     return _OBJECTS[(dataset, name)]
 
 
+def _check_hint(hand, where: str, model: type, values: dict[str, Any]) -> None:
+    """A hand annotation's ``datagen.<where>`` values checked by ``model``; what it rejects is an error naming the
+    hand and the field."""
+    from pydantic import ValidationError
+
+    from .configuration import DataGenError
+
+    try:
+        model(**values)
+    except ValidationError as e:
+        why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
+        raise DataGenError(f"hand {hand.name!r}: annotation datagen.{where}: {why}") from None
+
+
 def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
     """The optimiser's settings for ``hand``: the job's ``settings`` (GenerateConfig.optim) over the hand
     annotation's ``datagen`` hints over the defaults. Per opposition the order is defaults < hand ``weights`` < hand
     ``weights_by_opposition`` < job ``weights`` < job ``weights_by_opposition``: a weight the job names replaces the
     hand's in every opposition. Weights that EnergyWeights rejects (an unknown name, a negative value) are an error
     naming the hand."""
-    from pydantic import ValidationError
-
-    from .configuration import DataGenError
     from .energies import EnergyWeights
     from .optimize import OptimConfig
 
@@ -288,11 +299,7 @@ def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
     hinted = dict(hints.weights)
     for where, w in [("weights", hinted)] + [(f"weights_by_opposition.{o}", dict(v))
                                              for o, v in hints.weights_by_opposition.items()]:
-        try:
-            EnergyWeights(**w)
-        except ValidationError as e:
-            why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
-            raise DataGenError(f"hand {hand.name!r}: annotation datagen.{where}: {why}") from None
+        _check_hint(hand, where, EnergyWeights, w)
     if not hinted and not hints.weights_by_opposition:
         return OptimConfig(**settings)
     job = settings.get("weights") or {}
@@ -310,17 +317,10 @@ def states_config(settings: dict[str, Any], hand) -> "StatesConfig":
     annotation's ``datagen.states`` over the defaults. ``squeeze_force_by_opposition`` entries merge per
     opposition, and a ``squeeze_force`` the job sets replaces the hand's per-opposition ones (as for the energy
     weights, ``optim_config``). Settings that StatesConfig rejects are an error naming the hand."""
-    from pydantic import ValidationError
-
-    from .configuration import DataGenError
     from .states import StatesConfig
 
     hinted = dict(hand.annotation.datagen.states)
-    try:
-        StatesConfig(**hinted)
-    except ValidationError as e:
-        why = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
-        raise DataGenError(f"hand {hand.name!r}: annotation datagen.states: {why}") from None
+    _check_hint(hand, "states", StatesConfig, hinted)
     key = "squeeze_force_by_opposition"
     by_opp = {} if "squeeze_force" in settings else dict(hinted.get(key) or {})
     by_opp.update(settings.get(key) or {})

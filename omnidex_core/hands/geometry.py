@@ -16,8 +16,8 @@ from functools import lru_cache
 
 from .urdf import Geom
 
-__all__ = ["sample_surface", "edge_samples", "signed_distance_np", "covering_spheres", "geom_trimesh", "primitive_table",
-           "hull_table", "signed_distance_torch", "hull_distance_torch"]
+__all__ = ["sample_surface", "edge_samples", "signed_distance_np", "covering_spheres", "geom_trimesh",
+           "primitive_table", "hull_table", "signed_distance_torch", "hull_distance_torch"]
 
 
 @lru_cache(maxsize=256)

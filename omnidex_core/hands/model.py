@@ -315,6 +315,11 @@ class HandModel:
         return self.meta.fingers
 
     @property
+    def n_surface_samples(self) -> int:
+        """Surface samples on the links' collision geometry (``HandState.surface_points``' second dimension)."""
+        return self._n_surface
+
+    @property
     def lower(self) -> torch.Tensor:
         """(n_dof,) lower joint limits (annotation overrides and coupled joints' limits applied)."""
         return self._t_lower

@@ -80,6 +80,7 @@ def test_hand_model_appends_edge_samples_to_the_surface_samples():
     a = hand.forward(torch.zeros(1, 3), torch.eye(3)[None], q, with_surface=True)
     b = edged.forward(torch.zeros(1, 3), torch.eye(3)[None], q, with_surface=True)
     assert b.surface_points.shape[1] > a.surface_points.shape[1]
+    assert (hand.n_surface_samples, edged.n_surface_samples) == (a.surface_points.shape[1], b.surface_points.shape[1])
     # every area-spread sample is kept, on the same link; every sample lies on its own link's surface
     for li in range(len(hand.link_names)):
         pa, pb = a.surface_points[0, a.surface_link == li], b.surface_points[0, b.surface_link == li]
