@@ -80,6 +80,13 @@ class GenerateConfig(BaseModel):
         StatesConfig(**v)  # an unknown field or a bad value is an error here, not in a worker
         return v
 
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """The fields' defaults (JSON form): what a dataset written before a field existed ran with, so a resume
+        of it compares against these (``DatasetStore.create(param_defaults=...)``)."""
+        return {name: f.get_default(call_default_factory=True) for name, f in cls.model_fields.items()
+                if not f.is_required()}
+
     @model_validator(mode="after")
     def _settle_needs_a_simulator(self) -> "GenerateConfig":
         if self.settle and not self.sim:
@@ -456,7 +463,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     from ..plugins import registry
 
     store = DatasetStore.create(path, seed=cfg.seed, stack=stack or {"hand": cfg.hand, "sim": cfg.sim},
-                                params=cfg.model_dump(mode="json"))
+                                params=cfg.model_dump(mode="json"), param_defaults=GenerateConfig.defaults())
     hand = registry().shared("hands", cfg.hand)
     assets = {}
     for name in cfg.objects:

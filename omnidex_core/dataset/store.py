@@ -96,21 +96,31 @@ class DatasetStore:
     # -- opening ---------------------------------------------------------------------------------------------
     @classmethod
     def create(cls, root: str | os.PathLike[str], *, seed: int = 0, stack: Mapping[str, Any] | None = None,
-               params: Mapping[str, Any] | None = None) -> DatasetStore:
-        """Start a dataset, or resume one whose manifest has the same seed, stack and parameters."""
+               params: Mapping[str, Any] | None = None, param_defaults: Mapping[str, Any] | None = None
+               ) -> DatasetStore:
+        """Start a dataset, or resume one whose manifest has the same seed, stack and parameters.
+
+        ``param_defaults``: the value a parameter had before it existed. A dataset written by an earlier version
+        that did not store such a parameter resumes when this run leaves it at that value (a job field added
+        later, at a default that keeps the old behaviour, does not lock out the datasets written before it)."""
         root = Path(root)
         want = Manifest(seed=seed, stack=dict(stack or {}), params=dict(params or {}))
         if (root / MANIFEST_NAME).exists():
             store = cls.open(root)
             have = store.manifest
             # Compare through JSON so tuples/lists and int/float spellings match what is on disk.
+            as_json = lambda v: json.loads(json.dumps(v, default=str))  # noqa: E731
             for name in ("seed", "stack", "params"):
-                a = json.loads(json.dumps(getattr(have, name), default=str))
-                b = json.loads(json.dumps(getattr(want, name), default=str))
+                a, b = as_json(getattr(have, name)), as_json(getattr(want, name))
+                if name == "params" and param_defaults and isinstance(a, dict):
+                    a = {**{k: v for k, v in as_json(dict(param_defaults)).items() if k in b}, **a}
                 if a != b:
+                    keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k)) \
+                        if isinstance(a, dict) and isinstance(b, dict) else []
+                    what = f" in {', '.join(keys)}" if keys else ""
                     raise DatasetError(
-                        f"{root / MANIFEST_NAME}: cannot resume, {name} differs (dataset has {a!r}, this run "
-                        f"asks for {b!r}); use a new output directory")
+                        f"{root / MANIFEST_NAME}: cannot resume, {name} differs{what} (dataset has {a!r}, this "
+                        f"run asks for {b!r}); use a new output directory")
             return store
         root.mkdir(parents=True, exist_ok=True)
         _atomic_write_text(root / MANIFEST_NAME, want.model_dump_json(indent=2))

@@ -95,6 +95,21 @@ def test_resume_refuses_different_job(tmp_path):
         DatasetStore.create(tmp_path, seed=2, params={"per_type": 4})
 
 
+def test_resume_of_a_dataset_written_before_a_parameter_existed(tmp_path):
+    # an earlier version stored no "states"; leaving it at its default resumes, setting it does not
+    DatasetStore.create(tmp_path, seed=1, params={"per_type": 4})
+    defaults = {"states": {}, "per_type": 8}
+    DatasetStore.create(tmp_path, seed=1, params={"per_type": 4, "states": {}}, param_defaults=defaults)
+    with pytest.raises(DatasetError, match=r"params differs in states .*use a new output directory"):
+        DatasetStore.create(tmp_path, seed=1, params={"per_type": 4, "states": {"squeeze_force": 4}},
+                            param_defaults=defaults)
+    with pytest.raises(DatasetError, match="params differs in per_type"):  # a stored value is never replaced
+        DatasetStore.create(tmp_path, seed=1, params={"per_type": 8, "states": {}}, param_defaults=defaults)
+    # without defaults a missing parameter is a difference, as before
+    with pytest.raises(DatasetError, match="params differs in states"):
+        DatasetStore.create(tmp_path, seed=1, params={"per_type": 4, "states": {}})
+
+
 def test_open_errors_name_the_problem(tmp_path):
     with pytest.raises(DatasetError, match="is not an OmniDex dataset"):
         DatasetStore.open(tmp_path)

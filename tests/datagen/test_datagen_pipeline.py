@@ -148,6 +148,24 @@ def test_rerun_skips_finished_units(generated):
         run_generate(out, _cfg(per_type=3))
 
 
+def test_resume_of_a_dataset_whose_manifest_predates_a_job_field(generated, tmp_path):
+    # a dataset written before GenerateConfig.states existed (no such key in its manifest) resumes at the default
+    import json
+    import shutil
+
+    out, run = generated
+    old = tmp_path / "old"
+    shutil.copytree(out, old)
+    manifest = old / "manifest.json"
+    m = json.loads(manifest.read_text())
+    del m["params"]["states"]
+    manifest.write_text(json.dumps(m))
+    again = run_generate(old, _cfg())
+    assert again.units_done == 0 and again.units_skipped_existing == run.units_done
+    with pytest.raises(Exception, match="params differs in states"):
+        run_generate(old, _cfg(states={"squeeze_force": 4.0}))
+
+
 def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
     out = tmp_path / "ds"
     cfg = _cfg(per_type=6, batch=1, sim=None)
