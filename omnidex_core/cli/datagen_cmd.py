@@ -293,15 +293,28 @@ def attach(app: typer.Typer) -> None:
 
     @app.command("metrics")
     def metrics(path: Path = typer.Argument(..., help="Dataset directory."),
+                by: Optional[str] = typer.Option(None, "--by", help="Also success, penetration and match rates "
+                                                 "per group: type | opposition | object | part."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
-        from ..datagen.metrics import format_table
+        from ..datagen.metrics import BREAKDOWNS, breakdown_for_dataset, format_breakdown, format_table
 
+        if by is not None and by not in BREAKDOWNS:
+            raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
         data = _metrics(path)
+        groups = breakdown_for_dataset(path, by) if by else None
         if json_:
-            print_json({"schema": 1, "dataset": str(path), "metrics": data.model_dump(mode="json")})
+            doc = {"schema": 1, "dataset": str(path), "metrics": data.model_dump(mode="json")}
+            if groups is not None:
+                doc["breakdown"] = {"by": by, "groups": [g.model_dump(mode="json") for g in groups]}
+            print_json(doc)
             return
         console.print(format_table({path.name: data}))
+        if groups is not None:
+            from rich.console import Console
+
+            # piped or redirected output is not cut to 80 columns (the type names and seven rates need ~90)
+            (console if console.is_terminal else Console(width=120)).print(format_breakdown(groups, by))
 
     @app.command("ablate")
     def ablate(

@@ -68,7 +68,8 @@ from pydantic import BaseModel, ConfigDict, Field
 __all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
            "type_distribution", "pose_std", "PoseSTD", "average_hausdorff", "ahd_matrix", "ahd_score",
            "affordance_kl", "pca_diversity", "qpos_features", "quat_to_rotvec", "quat_mean", "METRIC_COLUMNS",
-           "contact_maps_from_grasps"]
+           "contact_maps_from_grasps", "GroupMetrics", "breakdown", "breakdown_for_dataset", "format_breakdown",
+           "BREAKDOWNS"]
 
 TypeSource = Literal["auto", "intended", "realised"]
 
@@ -600,8 +601,6 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     planned per object, so the pooled runs hold the single job's grasps)."""
     import pandas as pd
 
-    from ..dataset.records import GRASPS_TABLE, validation_table
-    from ..dataset.store import DatasetStore
     from ..errors import DatasetError
     from ..plugins import registry
     from ..sim.validate import dataset_object
@@ -611,15 +610,9 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     paths = list(path) if isinstance(path, (list, tuple)) else [path]
     frames, validations, assets, targets = [], [], {}, {}
     for p in paths:
-        store = DatasetStore.open(p)
-        grasps = store.to_pandas(GRASPS_TABLE)
-        if grasps.empty:
-            raise DatasetError(f"{p}: the dataset has no grasps")
-        tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
-        if sim is not None:
-            tables = [t for t in tables if t == validation_table(sim, protocol)]
-        if tables:
-            validations.append(store.to_pandas(tables[0]))
+        store, grasps, val = _read_tables(p, sim, protocol)
+        if val is not None:
+            validations.append(val)
         types = [int(t) for t in store.manifest.params.get("types", sorted(grasps["feix_id"].dropna().unique()))]
         for name in grasps["object"].unique():
             assets[name] = dataset_object(store, name)
@@ -637,3 +630,92 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     maps = contact_maps_from_grasps(hand, assets, grasps)
     return dataset_metrics(grasps, validation, hand_name=hand.name, contact_maps=maps, target_parts=targets,
                            config=config)
+
+
+def _read_tables(path: Any, sim: str | None, protocol: str):
+    """(store, grasps DataFrame, the validation table for ``protocol`` -- ``sim``'s, else the first -- or None)."""
+    from ..dataset.records import GRASPS_TABLE, validation_table
+    from ..dataset.store import DatasetStore
+    from ..errors import DatasetError
+
+    store = DatasetStore.open(path)
+    grasps = store.to_pandas(GRASPS_TABLE)
+    if grasps.empty:
+        raise DatasetError(f"{path}: the dataset has no grasps")
+    tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
+    if sim is not None:
+        tables = [t for t in tables if t == validation_table(sim, protocol)]
+    return store, grasps, (store.to_pandas(tables[0]) if tables else None)
+
+
+# -- breakdown ---------------------------------------------------------------------------------------------------
+BreakdownBy = Literal["type", "opposition", "object", "part"]
+BREAKDOWNS: tuple[str, ...] = ("type", "opposition", "object", "part")
+
+
+class GroupMetrics(BaseModel):
+    """Success, penetration and match rates of one group of grasps (``omnidex metrics DIR --by ...``)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    group: str
+    n_grasps: int
+    n_validated: int = 0
+    success_rate: float | None = None
+    mean_penetration_mm: float | None = None
+    fingers_match_rate: float | None = None
+    affordance_match_rate: float | None = None
+    fingers_match_rate_kept: float | None = None
+    affordance_match_rate_kept: float | None = None
+
+
+def _group_key(row: Mapping[str, Any], by: str) -> str:
+    if by == "type":
+        return f"{int(row['feix_id']):02d} {row.get('feix_name') or ''}".rstrip()
+    if by == "part":
+        return f"{row['object']}/{row.get('intended_part') or '-'}"
+    value = row.get(by)
+    return "-" if _missing(value) else str(value)
+
+
+def breakdown(grasps_df, validation_df=None, by: str = "type") -> list[GroupMetrics]:
+    """:func:`dataset_metrics`' success, penetration and match rates per group of grasps: per grasp type
+    (``"type"``: Feix id and name), opposition (pad / side / palm), object, or intended part of each object
+    (``"part"``: ``object/part``); groups in key order. Where the success target is missed, this says which types
+    or objects miss it."""
+    if by not in BREAKDOWNS:
+        raise ValueError(f"breakdown by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
+    df = grasps_df.reset_index(drop=True)
+    keys = [_group_key(r, by) for r in df.to_dict("records")]
+    out = []
+    for key in sorted(set(keys)):
+        sub = df[[k == key for k in keys]].reset_index(drop=True)
+        q = _quality(sub, validation_df)
+        out.append(GroupMetrics(group=key, n_grasps=len(sub), **{k: q[k] for k in GroupMetrics.model_fields
+                                                                    if k in q}))
+    return out
+
+
+def breakdown_for_dataset(path: Any, by: str = "type", *, sim: str | None = None, protocol: str = "fc"
+                          ) -> list[GroupMetrics]:
+    """:func:`breakdown` of a dataset directory (its validation table as :func:`metrics_for_dataset` picks it)."""
+    _, grasps, val = _read_tables(path, sim, protocol)
+    return breakdown(grasps, val, by)
+
+
+def format_breakdown(groups: Sequence[GroupMetrics], by: str, title: str = ""):
+    """A rich Table with one row per group: grasps, success, realised fingers / affordance match (all grasps, and
+    the kept ones), mean penetration (mm)."""
+    from rich import box
+    from rich.table import Table
+
+    pct = lambda v: "-" if v is None else f"{v * 100:.1f}"  # noqa: E731
+    table = Table(title=title or f"By {by} (rates in %)", box=box.SIMPLE_HEAD)
+    table.add_column(by, no_wrap=True)
+    for name in ("n", "success", "fingers", "aff", "kept\nfingers", "kept\naff", "pen\nmm"):
+        table.add_column(name, justify="right", no_wrap=True)
+    for g in groups:
+        table.add_row(g.group, str(g.n_grasps), pct(g.success_rate), pct(g.fingers_match_rate),
+                      pct(g.affordance_match_rate), pct(g.fingers_match_rate_kept), pct(g.affordance_match_rate_kept),
+                      "-" if g.mean_penetration_mm is None else f"{g.mean_penetration_mm:.2f}")
+    return table

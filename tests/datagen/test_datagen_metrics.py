@@ -11,7 +11,8 @@ import pytest
 import torch
 
 from omnidex_core.datagen.metrics import (DatasetMetrics, MetricsConfig, affordance_kl, ahd_matrix, ahd_score,
-                                          average_hausdorff, dataset_metrics, format_table, kl_from_uniform,
+                                          average_hausdorff, breakdown, dataset_metrics, format_breakdown,
+                                          format_table, kl_from_uniform,
                                           pca_diversity, pose_std, qpos_features, quat_to_rotvec,
                                           type_distribution)
 
@@ -220,6 +221,38 @@ def test_success_penetration_and_match_fractions():
     console.print(format_table({"DexGraspNet": m, "Ours": m}))
     text = console.export_text()
     assert "KL type" in text and "AHD (cm)" in text and "66.7%" in text and "Ours" in text
+
+
+def test_breakdown_by_type_opposition_object_and_part():
+    rows = [_row(0, feix=9, feix_name="Palmar Pinch", opposition="pad", fingers_match=True),
+            _row(1, feix=9, feix_name="Palmar Pinch", opposition="pad", fingers_match=False),
+            _row(2, feix=1, feix_name="Large Diameter", opposition="palm", obj="bottle", intended_part="body",
+                 max_penetration_m=0.003),
+            _row(3, feix=1, feix_name="Large Diameter", opposition="palm", intended_part="body")]
+    val = pd.DataFrame({"grasp_id": ["u/0", "u/1", "u/2", "u/3"], "success": [True, False, False, True]})
+    by_type = {g.group: g for g in breakdown(pd.DataFrame(rows), val, "type")}
+    assert list(by_type) == ["01 Large Diameter", "09 Palmar Pinch"]
+    pinch = by_type["09 Palmar Pinch"]
+    assert pinch.n_grasps == 2 and pinch.success_rate == pytest.approx(0.5)
+    assert pinch.fingers_match_rate == pytest.approx(0.5) and pinch.fingers_match_rate_kept == pytest.approx(1.0)
+    assert by_type["01 Large Diameter"].mean_penetration_mm == pytest.approx(1.75)
+    assert [g.group for g in breakdown(pd.DataFrame(rows), val, "opposition")] == ["pad", "palm"]
+    by_obj = {g.group: g for g in breakdown(pd.DataFrame(rows), val, "object")}
+    assert by_obj["bottle"].n_grasps == 1 and by_obj["bottle"].success_rate == 0.0
+    assert by_obj["mug"].success_rate == pytest.approx(2 / 3)
+    parts = {g.group: g.n_grasps for g in breakdown(pd.DataFrame(rows), val, "part")}
+    assert parts == {"bottle/body": 1, "mug/body": 1, "mug/handle": 2}
+    # without a validation table: no success, the match rates still
+    no_val = breakdown(pd.DataFrame(rows), None, "opposition")
+    assert no_val[0].success_rate is None and no_val[0].fingers_match_rate == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="type, opposition, object, part"):
+        breakdown(pd.DataFrame(rows), val, "finger")
+    from rich.console import Console
+
+    console = Console(width=200, record=True)
+    console.print(format_breakdown(breakdown(pd.DataFrame(rows), val, "type"), "type"))
+    text = console.export_text()
+    assert "09 Palmar Pinch" in text and "50.0" in text and "By type" in text
 
 
 def test_kept_subset_restricts_the_diversity_metrics_only():

@@ -148,6 +148,25 @@ def test_rerun_skips_finished_units(generated):
         run_generate(out, _cfg(per_type=3))
 
 
+def test_metrics_by_type_splits_the_dataset(generated):
+    out, run = generated
+    whole = runner.invoke(app, ["metrics", str(out), "--json"])
+    res = runner.invoke(app, ["metrics", str(out), "--by", "type", "--json"])
+    assert whole.exit_code == 0 and res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    total = json.loads(whole.stdout)["metrics"]
+    groups = doc["breakdown"]["groups"]
+    assert doc["breakdown"]["by"] == "type" and len(groups) == len(TYPES)
+    assert sum(g["n_grasps"] for g in groups) == run.grasps
+    # the groups' success rates, weighted by their grasps, are the dataset's
+    assert sum(g["success_rate"] * g["n_validated"] for g in groups) / sum(g["n_validated"] for g in groups) == \
+        pytest.approx(total["success_rate"])
+    text = runner.invoke(app, ["metrics", str(out), "--by", "opposition"])
+    assert text.exit_code == 0 and "By opposition" in text.stdout
+    bad = runner.invoke(app, ["metrics", str(out), "--by", "finger"])
+    assert bad.exit_code == 2 and "--by 'finger'" in bad.stderr and "opposition" in bad.stderr
+
+
 def test_resume_of_a_dataset_whose_manifest_predates_a_job_field(generated, tmp_path):
     # a dataset written before GenerateConfig.states existed (no such key in its manifest) resumes at the default
     import json
