@@ -297,12 +297,14 @@ def attach(app: typer.Typer) -> None:
                                                  "per group: type | opposition | object | part."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
-        from ..datagen.metrics import BREAKDOWNS, breakdown_for_dataset, format_breakdown, format_table
+        from ..datagen.metrics import (BREAKDOWNS, breakdown, format_breakdown, format_table, load_dataset_tables,
+                                       metrics_for_dataset)
 
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
-        data = _metrics(path)
-        groups = breakdown_for_dataset(path, by) if by else None
+        tables = load_dataset_tables(path)  # read once for the metrics and the breakdown
+        data = metrics_for_dataset(path, tables=tables)
+        groups = breakdown(tables.grasps, tables.validation, by) if by else None
         if json_:
             doc = {"schema": 1, "dataset": str(path), "metrics": data.model_dump(mode="json")}
             if groups is not None:

@@ -59,7 +59,8 @@ from __future__ import annotations
 
 import zlib
 from collections.abc import Mapping, Sequence
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Any, Literal, get_args
 
 import numpy as np
 import torch
@@ -68,8 +69,8 @@ from pydantic import BaseModel, ConfigDict, Field
 __all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
            "type_distribution", "pose_std", "PoseSTD", "average_hausdorff", "ahd_matrix", "ahd_score",
            "affordance_kl", "pca_diversity", "qpos_features", "quat_to_rotvec", "quat_mean", "METRIC_COLUMNS",
-           "contact_maps_from_grasps", "GroupMetrics", "breakdown", "breakdown_for_dataset", "format_breakdown",
-           "BREAKDOWNS"]
+           "contact_maps_from_grasps", "GroupMetrics", "breakdown", "format_breakdown", "BREAKDOWNS",
+           "DatasetTables", "load_dataset_tables"]
 
 TypeSource = Literal["auto", "intended", "realised"]
 
@@ -591,18 +592,27 @@ def markdown_table(rows: Mapping[str, DatasetMetrics]) -> str:
     return "\n".join([head, sep, *body])
 
 
-def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "fc",
-                        config: MetricsConfig | None = None) -> DatasetMetrics:
-    """:func:`dataset_metrics` of a dataset directory: its grasps, one validation table (``sim`` or the only one
-    for ``protocol``), contact maps rebuilt from the stored objects, and every object's targetable parts.
+@dataclass(frozen=True)
+class DatasetTables:
+    """What :func:`metrics_for_dataset` reads from dataset directories: the grasps, one validation table (or
+    None), the stored objects, every object's targetable parts and the hand."""
 
-    ``path`` may also be a list of dataset directories of one hand, measured pooled as one dataset (e.g. one job
-    split over objects into several runs: unit seeds depend only on the job seed and the unit, and parts are
-    planned per object, so the pooled runs hold the single job's grasps)."""
+    grasps: Any  # pandas DataFrame
+    validation: Any  # pandas DataFrame | None
+    assets: dict[str, Any]
+    targets: dict[str, list[str]]
+    hand: str
+
+
+def load_dataset_tables(path: Any, *, sim: str | None = None, protocol: str = "fc") -> DatasetTables:
+    """The tables of a dataset directory (or of a list of them, pooled: see :func:`metrics_for_dataset`): its
+    grasps, the validation table of ``sim`` for ``protocol`` (else the first one for ``protocol``; None if there is
+    none), its stored objects and their targetable parts."""
     import pandas as pd
 
+    from ..dataset.records import GRASPS_TABLE, validation_table
+    from ..dataset.store import DatasetStore
     from ..errors import DatasetError
-    from ..plugins import registry
     from ..sim.validate import dataset_object
     from ..taxonomy import get_grasp_type
     from .configuration import feasible_parts
@@ -610,9 +620,15 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     paths = list(path) if isinstance(path, (list, tuple)) else [path]
     frames, validations, assets, targets = [], [], {}, {}
     for p in paths:
-        store, grasps, val = _read_tables(p, sim, protocol)
-        if val is not None:
-            validations.append(val)
+        store = DatasetStore.open(p)
+        grasps = store.to_pandas(GRASPS_TABLE)
+        if grasps.empty:
+            raise DatasetError(f"{p}: the dataset has no grasps")
+        tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
+        if sim is not None:
+            tables = [t for t in tables if t == validation_table(sim, protocol)]
+        if tables:
+            validations.append(store.to_pandas(tables[0]))
         types = [int(t) for t in store.manifest.params.get("types", sorted(grasps["feix_id"].dropna().unique()))]
         for name in grasps["object"].unique():
             assets[name] = dataset_object(store, name)
@@ -626,35 +642,35 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
         raise DatasetError(f"{', '.join(map(str, paths))}: only some of the pooled datasets have a {protocol} "
                            "validation table")
     validation = pd.concat(validations, ignore_index=True) if validations else None
-    hand = registry().shared("hands", hands[0])
-    maps = contact_maps_from_grasps(hand, assets, grasps)
-    return dataset_metrics(grasps, validation, hand_name=hand.name, contact_maps=maps, target_parts=targets,
+    return DatasetTables(grasps, validation, assets, targets, hands[0])
+
+
+def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "fc",
+                        config: MetricsConfig | None = None, tables: DatasetTables | None = None) -> DatasetMetrics:
+    """:func:`dataset_metrics` of a dataset directory: its grasps, one validation table (``sim`` or the only one
+    for ``protocol``), contact maps rebuilt from the stored objects, and every object's targetable parts
+    (:func:`load_dataset_tables`; pass ``tables`` when they are already read).
+
+    ``path`` may also be a list of dataset directories of one hand, measured pooled as one dataset (e.g. one job
+    split over objects into several runs: unit seeds depend only on the job seed and the unit, and parts are
+    planned per object, so the pooled runs hold the single job's grasps)."""
+    from ..plugins import registry
+
+    t = tables or load_dataset_tables(path, sim=sim, protocol=protocol)
+    hand = registry().shared("hands", t.hand)
+    maps = contact_maps_from_grasps(hand, t.assets, t.grasps)
+    return dataset_metrics(t.grasps, t.validation, hand_name=hand.name, contact_maps=maps, target_parts=t.targets,
                            config=config)
-
-
-def _read_tables(path: Any, sim: str | None, protocol: str):
-    """(store, grasps DataFrame, the validation table for ``protocol`` -- ``sim``'s, else the first -- or None)."""
-    from ..dataset.records import GRASPS_TABLE, validation_table
-    from ..dataset.store import DatasetStore
-    from ..errors import DatasetError
-
-    store = DatasetStore.open(path)
-    grasps = store.to_pandas(GRASPS_TABLE)
-    if grasps.empty:
-        raise DatasetError(f"{path}: the dataset has no grasps")
-    tables = [t for t in store.tables() if t.startswith("validation.") and t.endswith(f".{protocol}")]
-    if sim is not None:
-        tables = [t for t in tables if t == validation_table(sim, protocol)]
-    return store, grasps, (store.to_pandas(tables[0]) if tables else None)
 
 
 # -- breakdown ---------------------------------------------------------------------------------------------------
 BreakdownBy = Literal["type", "opposition", "object", "part"]
-BREAKDOWNS: tuple[str, ...] = ("type", "opposition", "object", "part")
+BREAKDOWNS: tuple[str, ...] = get_args(BreakdownBy)
 
 
 class GroupMetrics(BaseModel):
-    """Success, penetration and match rates of one group of grasps (``omnidex metrics DIR --by ...``)."""
+    """Success, penetration and match rates of one group of grasps (``omnidex metrics DIR --by ...``); the fields
+    are :class:`DatasetMetrics`' of the same names, over the group's grasps."""
 
     model_config = ConfigDict(extra="forbid")
 
@@ -669,16 +685,23 @@ class GroupMetrics(BaseModel):
     affordance_match_rate_kept: float | None = None
 
 
-def _group_key(row: Mapping[str, Any], by: str) -> str:
+def _group_keys(df, by: str):
+    """One key per row: ``"09 Palmar Pinch"`` (type), ``"mug_000/handle"`` (part), else the column's value."""
+    def text(col: str):
+        if col not in df:
+            return df["grasp_id"].map(lambda _: "-")
+        return df[col].map(lambda v: "-" if _missing(v) or v == "" else str(v))
+
     if by == "type":
-        return f"{int(row['feix_id']):02d} {row.get('feix_name') or ''}".rstrip()
+        ids = df["feix_id"].map(lambda v: "--" if _missing(v) else f"{int(v):02d}")
+        names = df["feix_name"].map(lambda v: "" if _missing(v) else str(v)) if "feix_name" in df else ""
+        return (ids + " " + names).str.rstrip()
     if by == "part":
-        return f"{row['object']}/{row.get('intended_part') or '-'}"
-    value = row.get(by)
-    return "-" if _missing(value) else str(value)
+        return text("object") + "/" + text("intended_part")
+    return text(by)
 
 
-def breakdown(grasps_df, validation_df=None, by: str = "type") -> list[GroupMetrics]:
+def breakdown(grasps_df, validation_df=None, by: BreakdownBy = "type") -> list[GroupMetrics]:
     """:func:`dataset_metrics`' success, penetration and match rates per group of grasps: per grasp type
     (``"type"``: Feix id and name), opposition (pad / side / palm), object, or intended part of each object
     (``"part"``: ``object/part``); groups in key order. Where the success target is missed, this says which types
@@ -686,21 +709,14 @@ def breakdown(grasps_df, validation_df=None, by: str = "type") -> list[GroupMetr
     if by not in BREAKDOWNS:
         raise ValueError(f"breakdown by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
     df = grasps_df.reset_index(drop=True)
-    keys = [_group_key(r, by) for r in df.to_dict("records")]
+    val = None if validation_df is None else validation_df.drop_duplicates("grasp_id", keep="last")
     out = []
-    for key in sorted(set(keys)):
-        sub = df[[k == key for k in keys]].reset_index(drop=True)
-        q = _quality(sub, validation_df)
-        out.append(GroupMetrics(group=key, n_grasps=len(sub), **{k: q[k] for k in GroupMetrics.model_fields
-                                                                    if k in q}))
+    for key, sub in df.groupby(_group_keys(df, by), sort=True):
+        rows = sub.reset_index(drop=True)
+        q = _quality(rows, None if val is None else val[val["grasp_id"].isin(rows["grasp_id"])])
+        out.append(GroupMetrics(group=str(key), n_grasps=len(rows),
+                                **{k: q[k] for k in GroupMetrics.model_fields if k in q}))
     return out
-
-
-def breakdown_for_dataset(path: Any, by: str = "type", *, sim: str | None = None, protocol: str = "fc"
-                          ) -> list[GroupMetrics]:
-    """:func:`breakdown` of a dataset directory (its validation table as :func:`metrics_for_dataset` picks it)."""
-    _, grasps, val = _read_tables(path, sim, protocol)
-    return breakdown(grasps, val, by)
 
 
 def format_breakdown(groups: Sequence[GroupMetrics], by: str, title: str = ""):

@@ -82,8 +82,9 @@ class GenerateConfig(BaseModel):
 
     @classmethod
     def defaults(cls) -> dict[str, Any]:
-        """The fields' defaults (JSON form): what a dataset written before a field existed ran with, so a resume
-        of it compares against these (``DatasetStore.create(param_defaults=...)``)."""
+        """The fields' defaults (the required fields have none): what a dataset written before a field existed ran
+        with, so a resume of it compares against these (``DatasetStore.create(param_defaults=...)``, which compares
+        through JSON)."""
         return {name: f.get_default(call_default_factory=True) for name, f in cls.model_fields.items()
                 if not f.is_required()}
 
