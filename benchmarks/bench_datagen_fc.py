@@ -23,7 +23,6 @@ friction-cone wrench residual (``energies["wrench"]``).
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import time
 import warnings
@@ -42,7 +41,6 @@ from omnidex_core.datagen.optimize import object_geometry, optimise  # noqa: E40
 from omnidex_core.datagen.pipeline import optim_config, states_config  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import derive_states  # noqa: E402
-from omnidex_core.hands import HandModel  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.sim import GraspStates, HandPose, SimScene, get_protocol  # noqa: E402
 from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
@@ -51,10 +49,8 @@ from omnidex_core.taxonomy import get_grasp_type  # noqa: E402
 def main() -> None:
     hand = registry().create("hands", os.environ.get("HAND", "leap"))
     if os.environ.get("HS"):  # the hand annotation's surface_samples, e.g. HS='dict(edge_spacing=0.004)'
-        ann = hand.annotation
-        ss = ann.surface_samples.model_copy(update=eval(os.environ["HS"]))
         n_area = hand.n_surface_samples
-        hand = HandModel(dataclasses.replace(hand.description, annotation=ann.model_copy(update={"surface_samples": ss})))
+        hand = hand.with_annotation(surface_samples=eval(os.environ["HS"]))
         print(f"hand surface samples: {n_area} -> {hand.n_surface_samples} (HS={os.environ['HS']})")
     lib = registry().create("objects", "builtin")
     objs = os.environ.get("OBJS", "bottle_001,mug_000").split(",")

@@ -4,9 +4,13 @@
 
 Each grasp is validated with the protocol's physics (reference/validation_protocols.md, section A; MuJoCo's
 Newton solver with its default iteration limits) and then with each variant below, on the same loaded model, so
-load on the machine affects all columns alike. Prints validations per second, the speed-up, the success rate
-and how many verdicts differ from the reference. Variants that change a constant of the protocol (noslip
-iterations) are listed for what they would buy, not used. Plain figures, no asserts.
+load on the machine affects all columns alike. Prints validations per second, the speed-up, the success rate,
+how many verdicts differ from the reference and the agreement with it (percent and Cohen's kappa, as
+``omnidex validate`` prints between simulators). Variants that change a constant of the protocol (noslip
+iterations) are listed for what they would buy, not used. The sparse constraint Jacobian (``jacobian=1``; MuJoCo
+picks the dense one for this model) and a tighter tolerance compute the same physics with other rounding: their
+agreement is MuJoCo's agreement with itself, the floor under any cross-simulator agreement. Plain figures, no
+asserts.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 #: model.opt attributes changed per variant (mjtSolver: 0 PGS, 1 CG, 2 Newton)
 VARIANTS: list[dict] = [
     {"tolerance": 1e-6}, {"iterations": 20}, {"ls_tolerance": 0.1}, {"ls_iterations": 10},
-    {"solver": 1}, {"solver": 0}, {"noslip_iterations": 0},
+    {"solver": 1}, {"solver": 0}, {"noslip_iterations": 0}, {"jacobian": 1}, {"tolerance": 1e-9},
 ]
 
 
@@ -33,7 +37,7 @@ def main() -> None:
     from omnidex_core.dataset.records import GRASPS_TABLE, GraspRecord
     from omnidex_core.dataset.store import DatasetStore
     from omnidex_core.sim import FCProtocol
-    from omnidex_core.sim.validate import SceneCache, dataset_object
+    from omnidex_core.sim.validate import SceneCache, cohen_kappa, dataset_object
 
     warnings.simplefilter("ignore")
     path = sys.argv[1] if len(sys.argv) > 1 else "out/demo"
@@ -60,9 +64,11 @@ def main() -> None:
     print(f"{len(records)} grasps of {path}, MuJoCo fc, one thread")
     for i, variant in enumerate(rows):
         differ = sum(a != b for a, b in zip(verdicts[0], verdicts[i]))
+        kappa = cohen_kappa(np.asarray(verdicts[0]), np.asarray(verdicts[i]))
         label = ", ".join(f"{k}={v}" for k, v in variant.items()) or "protocol settings"
         print(f"{label:28s} {len(records) / seconds[i]:6.2f} validations/s  x{seconds[0] / seconds[i]:5.2f}  "
-              f"success {np.mean(verdicts[i]):.3f}  verdicts differing {differ}")
+              f"success {np.mean(verdicts[i]):.3f}  verdicts differing {differ}  agreement "
+              f"{100 * (1 - differ / len(records)):.1f} % (kappa {kappa:.2f})")
 
 
 if __name__ == "__main__":

@@ -258,6 +258,27 @@ class HandModel:
         )
         self.to(self.device, dtype)
 
+    def with_annotation(self, **sections: Any) -> "HandModel":
+        """A new hand from the same URDF with annotation sections changed (same device and dtype), e.g.
+        ``hand.with_annotation(surface_samples={"edge_spacing": 0.004})``: a dict updates those fields of a section
+        (validated: an unknown or ill-typed field raises), any other value replaces the section."""
+        from dataclasses import replace
+
+        from pydantic import BaseModel
+
+        ann = self.annotation
+        update = {}
+        for name, value in sections.items():
+            if name not in type(ann).model_fields:
+                raise ValueError(f"hand annotation has no section {name!r}; sections: "
+                                 f"{', '.join(type(ann).model_fields)}")
+            current = getattr(ann, name)
+            if isinstance(value, dict) and isinstance(current, BaseModel):
+                value = type(current).model_validate({**current.model_dump(), **value})
+            update[name] = value
+        desc = replace(self.description, annotation=ann.model_copy(update=update))
+        return type(self)(desc, device=self.device, dtype=self.dtype)
+
     # -- device --------------------------------------------------------------------------------------------
     def to(self, device: str | torch.device | None = None, dtype: torch.dtype | None = None) -> "HandModel":
         """Move every tensor (and the kinematic chain) to ``device``/``dtype``; returns self."""

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import warnings
 
 import numpy as np
+import pytest
 import torch
 
-from omnidex_core.hands import HandModel
 from omnidex_core.hands.geometry import edge_samples, sample_surface, signed_distance_np
 from omnidex_core.hands.urdf import Geom
 from omnidex_core.plugins import registry
@@ -73,9 +72,9 @@ def test_hand_model_appends_edge_samples_to_the_surface_samples():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         hand = registry().create("hands", "leap")
-    ann = hand.annotation
-    ss = ann.surface_samples.model_copy(update={"edge_spacing": 0.008})
-    edged = HandModel(dataclasses.replace(hand.description, annotation=ann.model_copy(update={"surface_samples": ss})))
+    edged = hand.with_annotation(surface_samples={"edge_spacing": 0.008})
+    assert edged.annotation.surface_samples.edge_spacing == 0.008
+    assert edged.annotation.surface_samples.default == hand.annotation.surface_samples.default
     q = torch.zeros(1, len(hand.meta.joint_names))
     a = hand.forward(torch.zeros(1, 3), torch.eye(3)[None], q, with_surface=True)
     b = edged.forward(torch.zeros(1, 3), torch.eye(3)[None], q, with_surface=True)
@@ -89,3 +88,13 @@ def test_hand_model_appends_edge_samples_to_the_surface_samples():
     d = edged.link_signed_distance(b, b.surface_points)[0]
     own = d.gather(1, b.surface_link[:, None])[:, 0]
     assert own.abs().max() < 1e-5
+
+
+def test_with_annotation_rejects_unknown_sections_and_fields():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        hand = registry().create("hands", "leap")
+    with pytest.raises(ValueError, match="no section 'surface_sample'"):
+        hand.with_annotation(surface_sample={"edge_spacing": 0.004})
+    with pytest.raises(ValueError, match="edge_spacnig"):
+        hand.with_annotation(surface_samples={"edge_spacnig": 0.004})
