@@ -22,6 +22,9 @@ import warnings
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
+#: mjData.timer entries printed for the protocol's settings (POS_COLLISION = broad + narrow phase)
+TIMERS = ("STEP", "POSITION", "POS_COLLISION", "COL_NARROW", "CONSTRAINT", "VELOCITY", "ACTUATION")
+
 #: model.opt attributes changed per variant (mjtSolver: 0 PGS, 1 CG, 2 Newton)
 VARIANTS: list[dict] = [
     {"tolerance": 1e-6}, {"iterations": 20}, {"ls_tolerance": 0.1}, {"ls_iterations": 10},
@@ -49,19 +52,32 @@ def main() -> None:
     seconds = np.zeros(len(rows))
     verdicts: list[list[bool]] = [[] for _ in rows]
     scenes = SceneCache("mujoco", proto.physics, lambda name: dataset_object(store, name))
+    import mujoco
+
+    timers = {t: 0.0 for t in TIMERS}
+    steps = 0
     for rec in records:
         backend, scene = scenes.get(rec)
         reference = {k: getattr(backend.model.opt, k) for v in VARIANTS for k in v}
         for i, variant in enumerate(rows):
             for k, v in {**reference, **variant}.items():
                 setattr(backend.model.opt, k, v)
+            timer = backend.data.timer
+            for t in range(len(timer)):
+                timer[t].duration, timer[t].number = 0.0, 0
             t0 = time.perf_counter()
             verdicts[i].append(proto.run(backend, scene, rec.states()).success)
             seconds[i] += time.perf_counter() - t0
+            if i == 0:  # where the protocol's steps spend their time (mjData.timer, seconds summed over steps)
+                steps += timer[mujoco.mjtTimer.mjTIMER_STEP].number
+                for t in TIMERS:
+                    timers[t] += timer[getattr(mujoco.mjtTimer, f"mjTIMER_{t}")].duration
         for k, v in reference.items():
             setattr(backend.model.opt, k, v)
     scenes.close()
     print(f"{len(records)} grasps of {path}, MuJoCo fc, one thread")
+    print(f"protocol settings: {steps} steps, {1e6 * seconds[0] / max(steps, 1):.0f} us per step in all; inside "
+          "mj_step: " + ", ".join(f"{t.lower()} {1e6 * v / max(steps, 1):.0f} us" for t, v in timers.items()))
     for i, variant in enumerate(rows):
         differ = sum(a != b for a, b in zip(verdicts[0], verdicts[i]))
         kappa = cohen_kappa(np.asarray(verdicts[0]), np.asarray(verdicts[i]))
