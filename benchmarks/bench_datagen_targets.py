@@ -32,6 +32,7 @@ def main() -> None:
 
     from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_contacts, parse_states, resolve_objects,
                                               resolve_types)
+    from omnidex_core.config import resolve_device
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
@@ -57,6 +58,8 @@ def main() -> None:
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
     ap.add_argument("--states", default="", help="pregrasp / squeeze settings over the defaults, e.g. "
                     "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
+    ap.add_argument("--device", default="cpu", choices=["auto", "cpu", "cuda"], help="where the workers synthesise "
+                    "(the stack config's device setting; the simulators run on the CPU)")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
@@ -69,12 +72,14 @@ def main() -> None:
                                                                            if kv.strip()])) else {},
                          states=parse_states([kv for kv in args.states.split(",") if kv.strip()]))
     t0 = time.perf_counter()
-    run = run_generate(out, cfg, workers=args.workers)
+    device = resolve_device(args.device)
+    run = run_generate(out, cfg, workers=args.workers, device=device)
     wall = time.perf_counter() - t0
     m = metrics_for_dataset(out)
     console = Console(width=120)
+    where = "CPU" if device == "cpu" else f"{torch.cuda.get_device_name()} (synthesis)"
     console.print(f"hand {args.hand}: {run.grasps} grasps ({run.validated} validated) in {wall:.0f} s on "
-                  f"{args.workers} worker(s): {run.validated / wall if wall else 0:.2f} validated grasps/s; "
+                  f"{args.workers} worker(s), {where}: {run.validated / wall if wall else 0:.2f} validated grasps/s; "
                   f"{run.failed_units} unit(s) failed, {len(run.infeasible or [])} (object, type) pairs infeasible")
     console.print(f"stage seconds (summed over workers; 'plan': the parent's): {json.dumps({k: round(v, 1) for k, v in (run.seconds or {}).items()})}")
     console.print(format_table({args.hand: m}))

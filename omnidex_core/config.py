@@ -20,7 +20,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .errors import ConfigError
 from .plugins import PluginRegistry, kind_noun
 
-__all__ = ["StackConfig", "EncodersConfig", "load_config", "PLUGIN_KEYS", "CONFIG_ENV", "parse_override"]
+__all__ = ["StackConfig", "EncodersConfig", "load_config", "PLUGIN_KEYS", "CONFIG_ENV", "parse_override",
+           "resolve_device"]
 
 CONFIG_ENV = "OMNIDEX_CONFIG"
 DEFAULT_FILE = "omnidex.toml"
@@ -46,6 +47,10 @@ class StackConfig(_Strict):
     seed: int = Field(0, ge=0, description="global random seed")
     device: Literal["auto", "cpu", "cuda"] = Field("auto", description="torch device; auto = cuda if present")
 
+    def torch_device(self) -> str:
+        """The torch device the ``device`` setting names on this machine (:func:`resolve_device`)."""
+        return resolve_device(self.device)
+
     def plugin_choice(self, key: str) -> str:
         value: Any = self
         for part in key.split("."):
@@ -61,6 +66,24 @@ class StackConfig(_Strict):
                 return False
             node = getattr(node, part)
         return parts[-1] in node.model_fields_set
+
+
+def resolve_device(device: str) -> str:
+    """``auto`` -> ``cuda`` when torch sees a CUDA device, else ``cpu``; ``cpu`` / ``cuda`` as given, except that
+    ``cuda`` on a machine without one is an error naming the config key."""
+    if device not in ("auto", "cpu", "cuda"):
+        raise ConfigError(f"device = {device!r}: expected one of auto, cpu, cuda")
+    if device == "cpu":
+        return "cpu"
+    import torch
+
+    if torch.cuda.is_available():
+        return "cuda"
+    if device == "cuda":
+        raise ConfigError("device = 'cuda' (stack config key 'device') but torch sees no CUDA device "
+                          f"(torch {torch.__version__}, built for CUDA {torch.version.cuda}); "
+                          "use device = 'cpu' or 'auto'")
+    return "cpu"
 
 
 #: Config keys that name a plugin, and the plugin kind each names.

@@ -191,13 +191,14 @@ def _progress_bar(label: str, disable: bool):
                     console=err_console, disable=disable)
 
 
-def _run(out: Path, cfg, executor: str, workers: int, ray_address: Optional[str], quiet: bool, label: str):
+def _run(out: Path, cfg, executor: str, workers: int, ray_address: Optional[str], quiet: bool, label: str,
+         device: str = "cpu"):
     from ..datagen.pipeline import run_generate
 
     with _progress_bar(label, quiet) as bar:
         task = bar.add_task(label, total=None)
         return run_generate(out, cfg, executor=executor, workers=workers, ray_address=ray_address,
-                            progress=lambda d, t: bar.update(task, completed=d, total=t))
+                            progress=lambda d, t: bar.update(task, completed=d, total=t), device=device)
 
 
 def _metrics(path: Path):
@@ -276,7 +277,7 @@ def attach(app: typer.Typer) -> None:
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
                              sampler={"contacts": c} if (c := parse_contacts(contacts)) else {},
                              states=parse_states(states))
-        run = _run(out, cfg, executor, workers, ray_address, json_, "generating")
+        run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device())
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
                    "validated": run.validated, "elapsed_s": run.elapsed_s,
@@ -351,10 +352,11 @@ def attach(app: typer.Typer) -> None:
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
                     batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, balance_parts=balance_parts)
         ours = optim_settings(steps, parse_weights(weight), parse_optim(optim))
+        device = stack.torch_device()
         rows = {}
         for method in METHODS:
             cfg = GenerateConfig(method=method, optim=ours if method == "omnidex" else {"steps": steps}, **base)
-            _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method)
+            _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method, device)
             rows[method] = _metrics(out / method.replace("+", "_"))
         dumped = {k: v.model_dump(mode="json") for k, v in rows.items()}
         (out / "ablation.json").write_text(json.dumps(dumped, indent=2))

@@ -361,8 +361,27 @@ def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np
     return config, res
 
 
-def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResult:
-    """Generate (and validate, if the job says so) one work unit. Runs in a worker; touches no files."""
+_DEVICE_HANDS: dict[tuple[str, str], Any] = {}
+
+
+def _hand_on(name: str, device: str):
+    """The job's hand model for synthesis in this worker: the registry's shared instance on the CPU, else a copy
+    moved to ``device`` (the shared instance stays on the CPU for the simulators, which pass it numpy joints)."""
+    from ..plugins import registry
+
+    if device == "cpu":
+        return registry().shared("hands", name)
+    if (name, device) not in _DEVICE_HANDS:
+        _DEVICE_HANDS[(name, device)] = registry().create("hands", name).to(device)
+    return _DEVICE_HANDS[(name, device)]
+
+
+def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, device: str = "cpu") -> UnitResult:
+    """Generate (and validate, if the job says so) one work unit. Runs in a worker; touches no files.
+
+    ``device``: the torch device of sampling, optimisation, states and semantics (a resolved name, ``cpu`` or
+    ``cuda``); the simulators always run on the CPU. Another device rounds differently, so a unit generated on it
+    ends in other grasps than on the CPU (the same semantics and statistics)."""
     import torch
 
     from ..taxonomy import get_grasp_type
@@ -375,7 +394,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
     torch.manual_seed(seed)
     from ..plugins import registry
 
-    hand, asset = registry().shared("hands", cfg.hand), _object(dataset, unit.object)
+    hand, asset = _hand_on(cfg.hand, device), _object(dataset, unit.object)
     gtype = get_grasp_type(unit.feix_id)
     timings: dict[str, float] = {}
     try:
@@ -393,7 +412,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit) -> UnitResu
         t_settle = time.perf_counter()
         closing = FCProtocol()
         with registry().create("sims", cfg.sim) as backend:
-            backend.load(SimScene(hand, unit.object, asset.convex_pieces(), closing.physics))
+            backend.load(SimScene(_hand_on(cfg.hand, "cpu"), unit.object, asset.convex_pieces(), closing.physics))
             settled, _ = settle_batch(batch, backend, closing, limits=(hand.lower, hand.upper))
         timings["settle"] = time.perf_counter() - t_settle
         t += timings["settle"]
@@ -452,9 +471,12 @@ class GenerateRun:
 
 def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor: Literal["local", "ray"] = "local",
                  workers: int = 1, ray_address: str | None = None,
-                 progress: Callable[[int, int], None] | None = None, stack: dict[str, Any] | None = None
-                 ) -> GenerateRun:
-    """Run (or resume) a generation job into dataset ``path``; ``progress(units_done, units_total)``."""
+                 progress: Callable[[int, int], None] | None = None, stack: dict[str, Any] | None = None,
+                 device: str = "cpu") -> GenerateRun:
+    """Run (or resume) a generation job into dataset ``path``; ``progress(units_done, units_total)``.
+
+    ``device``: where the workers synthesise (``cpu`` or ``cuda``, e.g. ``StackConfig.torch_device()``); it is
+    not a job parameter, so a job may resume on another device (its new units then round as that device does)."""
     from ..objects.source import find_object
     from ..objects.store import load_object, save_object
     from ..sim.validate import validation_schema
@@ -513,7 +535,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     tasks: list[tuple[Callable, tuple]] = []
     for u in units:
         if u.key not in done:
-            tasks.append((generate_unit, (str(store.root), cfg, u)))
+            tasks.append((generate_unit, (str(store.root), cfg, u, device)))
         elif vtable and u.key not in vdone:
             tasks.append((_validate_only, (str(store.root), cfg, u.key)))
     run = GenerateRun(units_skipped_existing=len(units) - len(tasks), infeasible=skipped,

@@ -90,3 +90,19 @@ def test_override_parsing():
     assert parse_override('hand="leap"') == ("hand", "leap")
     with pytest.raises(ConfigError, match="key=value"):
         parse_override("hand")
+
+
+def test_device_resolves_to_what_this_machine_has(monkeypatch):
+    import torch
+
+    from omnidex_core.config import StackConfig, resolve_device
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert resolve_device("auto") == "cpu" and resolve_device("cpu") == "cpu"
+    assert StackConfig().torch_device() == "cpu"  # the default, auto
+    with pytest.raises(ConfigError, match=r"device = 'cuda' \(stack config key 'device'\) but torch sees no CUDA"):
+        resolve_device("cuda")
+    with pytest.raises(ConfigError, match="expected one of auto, cpu, cuda"):
+        resolve_device("tpu")
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    assert resolve_device("auto") == "cuda" and resolve_device("cuda") == "cuda" and resolve_device("cpu") == "cpu"

@@ -357,3 +357,40 @@ def test_benchmarks_comma_lists_give_the_clis_optimiser_settings():
     assert optim_from_text(5, "", "") == {"steps": 5}
     with pytest.raises(GenerateError, match="--optim"):
         optim_from_text(None, "", "vote_start=2")
+
+
+def test_synthesis_device_gets_its_own_hand_and_the_simulators_keep_the_cpu_one():
+    from omnidex_core.datagen.pipeline import _hand_on
+
+    shared = registry().shared("hands", "leap")
+    assert _hand_on("leap", "cpu") is shared
+    moved = _hand_on("leap", "meta")  # a device every torch build has
+    assert moved is not shared and moved is _hand_on("leap", "meta")
+    assert moved.device.type == "meta" and shared.device.type == "cpu"
+
+
+@pytest.mark.skipif(__import__("torch").cuda.is_available(), reason="this machine has a CUDA device")
+def test_generate_on_cuda_without_a_device_is_refused(tmp_path, monkeypatch):
+    monkeypatch.delenv("OMNIDEX_CONFIG", raising=False)
+    res = runner.invoke(app, ["--set", "device=cuda", "generate", "--hand", "leap", "--objects", OBJECT, "--types",
+                              "9", "--per-type", "1", "--out", str(tmp_path / "ds"), "--sim", "none"])
+    assert res.exit_code == 2 and "no CUDA device" in res.stderr and "'device'" in res.stderr
+    assert not (tmp_path / "ds").exists()
+
+
+@pytest.mark.skipif(not __import__("torch").cuda.is_available(), reason="no CUDA device")
+def test_a_job_on_cuda_gives_the_cpu_jobs_units_with_valid_grasps(tmp_path, generated):
+    cpu_out, _ = generated
+    out = tmp_path / "cuda"
+    run = run_generate(out, _cfg(), device="cuda")
+    cuda_rows = DatasetStore.open(out).read(GRASPS_TABLE).to_pylist()
+    cpu_rows = DatasetStore.open(cpu_out).read(GRASPS_TABLE).to_pylist()
+    assert run.grasps == len(cuda_rows) == len(cpu_rows) and run.failed_units == 0
+    key = lambda g: g["grasp_id"]  # noqa: E731
+    for a, b in zip(sorted(cuda_rows, key=key), sorted(cpu_rows, key=key)):  # the same plan, other rounding
+        assert (a["grasp_id"], a["intended_part"], a["intended_fingers"]) == (b["grasp_id"], b["intended_part"],
+                                                                           b["intended_fingers"])
+        assert np.isfinite(a["grasp_qpos"]).all() and np.isfinite(a["squeeze_qpos"]).all()
+        assert a["max_penetration_m"] < 0.01
+    val = DatasetStore.open(out).read(validation_table("mujoco", "fc")).to_pydict()
+    assert sorted(val["grasp_id"]) == sorted(map(key, cuda_rows))
