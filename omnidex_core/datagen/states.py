@@ -111,7 +111,7 @@ def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
         torch.stack([m[:, 0, 2] - m[:, 2, 0], m[:, 0, 1] + m[:, 1, 0], t[:, 2], m[:, 1, 2] + m[:, 2, 1]], 1),
         torch.stack([m[:, 1, 0] - m[:, 0, 1], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1], t[:, 3]], 1),
     ], 1)  # (B, 4 candidates, 4)
-    q = cands[torch.arange(len(k)), k]
+    q = cands[torch.arange(len(k), device=k.device), k]
     q = torch.nn.functional.normalize(q, dim=-1)
     return torch.where(q[:, :1] < 0, -q, q)
 
