@@ -381,7 +381,7 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, device: str
 
     ``device``: the torch device of sampling, optimisation, states and semantics (a resolved name, ``cpu`` or
     ``cuda``); the simulators always run on the CPU. Another device rounds differently, so a unit generated on it
-    ends in other grasps than on the CPU (the same semantics and statistics)."""
+    ends in other grasps than on the CPU (from the same plan)."""
     import torch
 
     from ..taxonomy import get_grasp_type
