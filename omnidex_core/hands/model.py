@@ -261,10 +261,13 @@ class HandModel:
     def with_annotation(self, **sections: Any) -> "HandModel":
         """A new hand from the same URDF with annotation sections changed (same device and dtype), e.g.
         ``hand.with_annotation(surface_samples={"edge_spacing": 0.004})``: a dict updates those fields of a section
-        (validated: an unknown or ill-typed field raises), any other value replaces the section."""
+        (validated: an unknown or ill-typed field raises), any other value replaces the section. The result is
+        checked against the URDF as a loaded annotation is (a link or joint it does not have raises)."""
         from dataclasses import replace
 
         from pydantic import BaseModel
+
+        from .description import _check
 
         ann = self.annotation
         update = {}
@@ -276,8 +279,9 @@ class HandModel:
             if isinstance(value, dict) and isinstance(current, BaseModel):
                 value = type(current).model_validate({**current.model_dump(), **value})
             update[name] = value
-        desc = replace(self.description, annotation=ann.model_copy(update=update))
-        return type(self)(desc, device=self.device, dtype=self.dtype)
+        new = ann.model_copy(update=update)
+        _check(new, self.description.urdf, self.description.annotation_path)
+        return type(self)(replace(self.description, annotation=new), device=self.device, dtype=self.dtype)
 
     # -- device --------------------------------------------------------------------------------------------
     def to(self, device: str | torch.device | None = None, dtype: torch.dtype | None = None) -> "HandModel":

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import torch
 
+from omnidex_core.hands.errors import AnnotationError
 from omnidex_core.hands.geometry import edge_samples, sample_surface, signed_distance_np
 from omnidex_core.hands.urdf import Geom
 from omnidex_core.plugins import registry
@@ -98,3 +99,5 @@ def test_with_annotation_rejects_unknown_sections_and_fields():
         hand.with_annotation(surface_sample={"edge_spacing": 0.004})
     with pytest.raises(ValueError, match="edge_spacnig"):
         hand.with_annotation(surface_samples={"edge_spacnig": 0.004})
+    with pytest.raises(AnnotationError, match=r"surface_samples\.links\.no_such_link: link 'no_such_link' is not in"):
+        hand.with_annotation(surface_samples={"links": {"no_such_link": 8}})
