@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "datagen"
 from optim_scenes import make_leap, pinch_init  # noqa: E402
 
 from omnidex_core.cli.datagen_cmd import optim_from_text  # noqa: E402
-from omnidex_core.config import resolve_device  # noqa: E402
+from omnidex_core.config import DEVICES, resolve_device  # noqa: E402
 from omnidex_core.datagen.optimize import OptimConfig, object_geometry, optimise  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import derive_states  # noqa: E402
@@ -40,7 +40,7 @@ def main() -> None:
     ap.add_argument("--object", default="screwdriver_001")
     ap.add_argument("--steps", type=int, default=None)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--device", default="cpu", choices=["auto", "cpu", "cuda"])
+    ap.add_argument("--device", default="cpu", choices=DEVICES)
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--count-ops", action="store_true")
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1'")

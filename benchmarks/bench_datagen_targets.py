@@ -32,7 +32,7 @@ def main() -> None:
 
     from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_contacts, parse_states, resolve_objects,
                                               resolve_types)
-    from omnidex_core.config import resolve_device
+    from omnidex_core.config import DEVICES, resolve_device
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
@@ -58,7 +58,7 @@ def main() -> None:
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
     ap.add_argument("--states", default="", help="pregrasp / squeeze settings over the defaults, e.g. "
                     "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
-    ap.add_argument("--device", default="cpu", choices=["auto", "cpu", "cuda"], help="where the workers synthesise "
+    ap.add_argument("--device", default="cpu", choices=DEVICES, help="where the workers synthesise "
                     "(the stack config's device setting; the simulators run on the CPU)")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")
@@ -71,8 +71,8 @@ def main() -> None:
                          sampler={"contacts": c} if (c := parse_contacts([kv for kv in args.contacts.split(",")
                                                                            if kv.strip()])) else {},
                          states=parse_states([kv for kv in args.states.split(",") if kv.strip()]))
-    t0 = time.perf_counter()
     device = resolve_device(args.device)
+    t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers, device=device)
     wall = time.perf_counter() - t0
     m = metrics_for_dataset(out)

@@ -33,6 +33,7 @@ VARIANTS: list[dict] = [
 
 
 def main() -> None:
+    import mujoco
     import numpy as np
     import torch
 
@@ -52,8 +53,6 @@ def main() -> None:
     seconds = np.zeros(len(rows))
     verdicts: list[list[bool]] = [[] for _ in rows]
     scenes = SceneCache("mujoco", proto.physics, lambda name: dataset_object(store, name))
-    import mujoco
-
     timers = {t: 0.0 for t in TIMERS}
     steps = 0
     for rec in records:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import tomllib
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -21,10 +21,15 @@ from .errors import ConfigError
 from .plugins import PluginRegistry, kind_noun
 
 __all__ = ["StackConfig", "EncodersConfig", "load_config", "PLUGIN_KEYS", "CONFIG_ENV", "parse_override",
-           "resolve_device"]
+           "resolve_device", "DEVICES"]
 
 CONFIG_ENV = "OMNIDEX_CONFIG"
 DEFAULT_FILE = "omnidex.toml"
+
+
+#: The ``device`` setting's values (``auto``: CUDA when torch sees one, else the CPU).
+Device = Literal["auto", "cpu", "cuda"]
+DEVICES: tuple[str, ...] = get_args(Device)
 
 
 class _Strict(BaseModel):
@@ -45,7 +50,7 @@ class StackConfig(_Strict):
     objects: str = Field("builtin", description="object source plugin")
     encoders: EncodersConfig = Field(default_factory=EncodersConfig)
     seed: int = Field(0, ge=0, description="global random seed")
-    device: Literal["auto", "cpu", "cuda"] = Field("auto", description="torch device; auto = cuda if present")
+    device: Device = Field("auto", description="torch device; auto = cuda if present")
 
     def torch_device(self) -> str:
         """The torch device the ``device`` setting names on this machine (:func:`resolve_device`)."""
@@ -71,8 +76,8 @@ class StackConfig(_Strict):
 def resolve_device(device: str) -> str:
     """``auto`` -> ``cuda`` when torch sees a CUDA device, else ``cpu``; ``cpu`` / ``cuda`` as given, except that
     ``cuda`` on a machine without one is an error naming the config key."""
-    if device not in ("auto", "cpu", "cuda"):
-        raise ConfigError(f"device = {device!r}: expected one of auto, cpu, cuda")
+    if device not in DEVICES:
+        raise ConfigError(f"device = {device!r}: expected one of {', '.join(DEVICES)}")
     if device == "cpu":
         return "cpu"
     import torch

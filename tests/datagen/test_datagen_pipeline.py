@@ -169,7 +169,6 @@ def test_metrics_by_type_splits_the_dataset(generated):
 
 def test_resume_of_a_dataset_whose_manifest_predates_a_job_field(generated, tmp_path):
     # a dataset written before GenerateConfig.states existed (no such key in its manifest) resumes at the default
-    import json
     import shutil
 
     out, run = generated
