@@ -296,6 +296,10 @@ def attach(app: typer.Typer) -> None:
     def metrics(path: Path = typer.Argument(..., help="Dataset directory."),
                 by: Optional[str] = typer.Option(None, "--by", help="Also success, penetration and match rates "
                                                  "per group: type | opposition | object | part."),
+                objects: Optional[str] = typer.Option(None, "--objects", help="Only these objects' grasps "
+                                                      "(comma-separated)."),
+                types: Optional[str] = typer.Option(None, "--types", help="Only these grasp types' grasps (Feix "
+                                                    "ids or names, comma-separated)."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
         from ..datagen.metrics import (BREAKDOWNS, breakdown, format_breakdown, format_table, load_dataset_tables,
@@ -304,6 +308,10 @@ def attach(app: typer.Typer) -> None:
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
         tables = load_dataset_tables(path)  # read once for the metrics and the breakdown
+        if objects is not None or types is not None:
+            tables = tables.subset(
+                objects=None if objects is None else [o.strip() for o in objects.split(",") if o.strip()],
+                types=None if types is None else resolve_types(types, tables.hand))
         data = metrics_for_dataset(path, tables=tables)
         groups = breakdown(tables.grasps, tables.validation, by) if by else None
         if json_:

@@ -603,6 +603,31 @@ class DatasetTables:
     targets: dict[str, list[str]]
     hand: str
 
+    def subset(self, objects: Sequence[str] | None = None, types: Sequence[int] | None = None) -> "DatasetTables":
+        """The tables of the grasps of ``objects`` and / or grasp ``types`` (Feix ids) only, measured as a dataset
+        of their own (e.g. one object's KL(affordance), or the four-fingertip types' success per object). An object
+        or type the dataset has no grasps of is an error naming the ones it has."""
+        from ..errors import DatasetError
+
+        g = self.grasps
+        keep = np.ones(len(g), dtype=bool)
+        for what, wanted, have in (("object", objects, g["object"]), ("grasp type", types, g["feix_id"])):
+            if wanted is None:
+                continue
+            present = sorted(set(have.tolist()))
+            missing = [w for w in wanted if w not in present]
+            if missing:
+                raise DatasetError(f"the dataset has no grasps of {what} {', '.join(map(str, missing))}; it has "
+                                   f"{', '.join(map(str, present))}")
+            keep &= have.isin(list(wanted)).to_numpy()
+        g = g[keep].reset_index(drop=True)
+        v = self.validation
+        if v is not None:
+            v = v[v["grasp_id"].isin(g["grasp_id"])].reset_index(drop=True)
+        names = set(g["object"])
+        return DatasetTables(g, v, {k: a for k, a in self.assets.items() if k in names},
+                             {k: t for k, t in self.targets.items() if k in names}, self.hand)
+
 
 def load_dataset_tables(path: Any, *, sim: str | None = None, protocol: str = "fc") -> DatasetTables:
     """The tables of a dataset directory (or of a list of them, pooled: see :func:`metrics_for_dataset`): its

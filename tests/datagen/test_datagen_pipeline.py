@@ -167,6 +167,24 @@ def test_metrics_by_type_splits_the_dataset(generated):
     assert bad.exit_code == 2 and "--by 'finger'" in bad.stderr and "opposition" in bad.stderr
 
 
+def test_metrics_of_some_objects_or_types_only(generated):
+    out, _ = generated
+    by_type = json.loads(runner.invoke(app, ["metrics", str(out), "--by", "type", "--json"]).stdout)
+    groups = {g["group"].split()[0]: g for g in by_type["breakdown"]["groups"]}
+    res = runner.invoke(app, ["metrics", str(out), "--types", "12", "--json"])
+    assert res.exit_code == 0, res.output
+    only = json.loads(res.stdout)["metrics"]
+    assert only["n_grasps"] == groups["12"]["n_grasps"] > 0
+    assert only["success_rate"] == pytest.approx(groups["12"]["success_rate"])
+    assert only["fingers_match_rate"] == pytest.approx(groups["12"]["fingers_match_rate"])
+    same = runner.invoke(app, ["metrics", str(out), "--objects", OBJECT, "--json"])
+    assert json.loads(same.stdout)["metrics"] == by_type["metrics"]  # every grasp is of that object
+    bad = runner.invoke(app, ["metrics", str(out), "--objects", "mug_000"])
+    assert bad.exit_code == 2 and "no grasps of object mug_000" in bad.stderr and OBJECT in bad.stderr
+    absent = runner.invoke(app, ["metrics", str(out), "--types", "9"])  # feasible for LEAP, not in this job
+    assert absent.exit_code == 2 and "grasp type 9" in absent.stderr and "12, 27" in absent.stderr
+
+
 def test_resume_of_a_dataset_whose_manifest_predates_a_job_field(generated, tmp_path):
     # a dataset written before GenerateConfig.states existed (no such key in its manifest) resumes at the default
     import shutil
