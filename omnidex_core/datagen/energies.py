@@ -396,6 +396,11 @@ def hand_object_depth(state: "HandState", hand: "HandModel", sdf: "SDFGrid", obj
     return d
 
 
+def _link_names(hand: "HandModel", mask: Tensor) -> tuple[str, ...]:
+    """The names of the links with ``mask`` (L,) bool set."""
+    return tuple(n for n, m in zip(hand.meta.link_names, mask.tolist()) if m)
+
+
 def designated_links(hand: "HandModel", regions: Sequence[int]) -> Tensor:
     """(L,) bool: the hand links that carry one of the designated contact ``regions``."""
     names = hand.meta.link_names
@@ -418,8 +423,7 @@ def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tenso
     if exclude_links is None or not bool(exclude_links.any()):
         dist = hand.signed_distance(state, pts)
     else:
-        per_link = hand.link_signed_distance(state, pts)
-        dist = per_link.masked_fill(exclude_links, float("inf")).amin(-1)
+        dist = hand.signed_distance(state, pts, links=_link_names(hand, ~exclude_links))
     return (torch.relu(delta - dist) * msk.to(pts.dtype)).sum(-1)
 
 
@@ -440,9 +444,8 @@ def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: T
     if designated is None or not bool(designated.any()):
         d = hand.signed_distance(state, points)
     else:
-        per_link = hand.link_signed_distance(state, points)
-        d_des = per_link.masked_fill(~designated, float("inf")).amin(-1)
-        d_und = per_link.masked_fill(designated, float("inf")).amin(-1)
+        d_des = hand.signed_distance(state, points, links=_link_names(hand, designated))
+        d_und = hand.signed_distance(state, points, links=_link_names(hand, ~designated))
         d = torch.minimum(d_und, torch.where(labels == part, d_des, d_des.detach()))
     w = torch.sigmoid((delta - d) / tau)
     counts = w.new_zeros(w.shape[0], n_parts).scatter_add(1, labels, w)

@@ -16,7 +16,9 @@ object samples nearest the hand's collision geometry, ranked exactly every ``pen
 per-grasp local subset (``pen_obj_local`` samples nearest the self-collision spheres, re-chosen every
 ``pen_obj_local_refresh`` steps). The spheres alone are no ranking: a large link (the palm box) is covered by large
 spheres, and the points nearest their surfaces are not the ones inside the box. The vote term measures the
-``vote_local`` vote samples nearest the spheres, re-chosen with that subset.
+``vote_local`` vote samples nearest the spheres, re-chosen with that subset. Each step runs one forward pass of
+the hand; the rankings use its detached copy, and the hand's signed distance under autograd differentiates only
+each point's nearest shape (``HandModel.signed_distance``).
 """
 
 from __future__ import annotations
@@ -145,7 +147,8 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
                    local_points: torch.Tensor | None = None, local_off: torch.Tensor | None = None,
                    warm: dict | None = None, designated: torch.Tensor | None = None,
                    vote_points: tuple[torch.Tensor, torch.Tensor] | None = None,
-                   candidates: dict[str, torch.Tensor] | None = None) -> dict[str, torch.Tensor]:
+                   candidates: dict[str, torch.Tensor] | None = None, state: "HandState | None" = None
+                   ) -> dict[str, torch.Tensor]:
     """Every energy term (B,) of the OmniDex grasp energy at one pose (terms with weight 0 are skipped).
 
     wrist_pos (B, 3), wrist_rot (B, 6) or (B, 3, 3), q (B, n_dof). ``object_points`` (B, k, 3): the object samples
@@ -158,10 +161,11 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
     ``vote_points``: (points (B, m, 3), part labels (B, m)) the vote term measures (default: the first
     ``OptimConfig.vote_points`` samples of ``geom``); ``candidates``: the samples the ``finger`` and ``spen_surface``
     terms measure exactly (:func:`touch_candidates`, re-chosen by the optimiser every few steps; computed here
-    if None)."""
+    if None); ``state``: ``hand.forward`` at this pose, if the caller has it (with the surface samples where the
+    ``pen`` term is on)."""
     w = weights
     ridx = region_index if region_index is not None else region_point_index(hand, init.target_regions)
-    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
+    st = state if state is not None else hand.forward(wrist_pos, wrist_rot, q, with_surface=w.pen > 0)
     terms: dict[str, torch.Tensor] = {}
     if len(init.target_regions) and (w.align or w.touch or w.normal or w.dfc or w.wrench or w.resist):
         al = contact_alignment(st, ridx, init.target_points, geom.sdf, normals_differentiable=w.wrench > 0,
@@ -234,15 +238,18 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
 @torch.no_grad()
 def touch_candidates(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
                      q: torch.Tensor, init: InitialPoses, weights: EnergyWeights,
-                     local_points: torch.Tensor | None = None, spen_k: int = 64) -> dict[str, torch.Tensor]:
+                     local_points: torch.Tensor | None = None, spen_k: int = 64, state: "HandState | None" = None
+                     ) -> dict[str, torch.Tensor]:
     """The samples the ``finger`` and ``spen_surface`` terms of :func:`grasp_energies` measure exactly at this
     pose: {"finger": (B, F, k) indices into ``local_points`` (or ``geom.points``), "finger_active": (B, F) the
     designated fingers that do not touch yet, "spen_surface": (B, k) indices of the hand's surface samples}, for
-    the terms that are on. (The ``edge`` term's candidates come from :func:`grasp_energies` itself.)"""
+    the terms that are on. (The ``edge`` term's candidates come from :func:`grasp_energies` itself.) ``state``:
+    ``hand.forward`` at this pose (with the surface samples where ``spen_surface`` is on), if the caller has it."""
     out: dict[str, torch.Tensor] = {}
     if not (_finger_term_on(weights, init) or weights.spen_surface):
         return out
-    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=bool(weights.spen_surface))
+    st = state if state is not None else hand.forward(wrist_pos, wrist_rot, q,
+                                                      with_surface=bool(weights.spen_surface))
     if _finger_term_on(weights, init) and len(geom.points):
         pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
         out["finger"] = finger_candidates(st, hand, pts, init.config.active_fingers)
@@ -284,11 +291,13 @@ def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
 
 @torch.no_grad()
 def nearest_object_points(hand: "HandModel", points: torch.Tensor, wrist_pos: torch.Tensor, wrist_rot: torch.Tensor,
-                          q: torch.Tensor, k: int, chunk: int = 1024) -> torch.Tensor:
+                          q: torch.Tensor, k: int, chunk: int = 1024, state: "HandState | None" = None
+                          ) -> torch.Tensor:
     """The k object samples with the smallest exact signed distance to each hand's collision geometry.
 
-    points (N, 3) shared or (B, N, 3) per grasp -> (B, k, 3); ranked in chunks of ``chunk`` samples."""
-    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=False)
+    points (N, 3) shared or (B, N, 3) per grasp -> (B, k, 3); ranked in chunks of ``chunk`` samples. ``state``:
+    ``hand.forward`` at this pose, if the caller has it."""
+    st = state if state is not None else hand.forward(wrist_pos, wrist_rot, q, with_surface=False)
     B = q.shape[0]
     pts = points if points.dim() == 3 else points[None].expand(B, -1, -1)
     k = min(k, pts.shape[1])
@@ -356,14 +365,8 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     vote = None
     use_touch = _finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)  # candidates: every few steps
     cand: dict[str, torch.Tensor] | None = None
-    use_edge = _edge_term_on(cfg.weights, geom, init)  # its candidates: from the step's own pose, every few steps
     edge_cand: dict[str, torch.Tensor] | None = None
-
-    @torch.no_grad()
-    def nearest_to_hand(points: torch.Tensor, k: int) -> torch.Tensor:
-        """(B, k) indices of the samples ``points`` (N, 3) nearest each hand's self-collision spheres."""
-        st = hand.forward(pos.detach(), rot.detach(), full_q(qa.detach()), with_surface=False)
-        return nearest_by_spheres(st, points[None].expand(B, -1, -1), k)
+    with_surface = bool(cfg.weights.pen or cfg.weights.spen_surface or _edge_term_on(cfg.weights, geom, init))
 
     for step in range(cfg.steps):
         frac = step / max(1, cfg.steps - 1)
@@ -371,31 +374,36 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         for g, lr in zip(opt.param_groups, base_lr):
             g["lr"] = lr * scale
         pen_scale = min(1.0, cfg.pen_ramp_start + (1 - cfg.pen_ramp_start) * step / n_ramp)
+        # one forward pass per step: the energy's, whose detached copy the no-grad rankings below use
+        q_full = full_q(qa)
+        st = hand.forward(pos, rot, q_full, with_surface=with_surface)
+        sd = st.detached()
         if use_local and step % cfg.pen_obj_local_refresh == 0:
-            idx = nearest_to_hand(geom.points, cfg.pen_obj_local)
+            idx = nearest_by_spheres(sd, geom.points[None].expand(B, -1, -1), cfg.pen_obj_local)
             local, local_off = geom.points[idx], (off_all[idx] if off_all is not None else None)
         voting = use_vote and step >= vote_from
         if voting and (vote is None or step % cfg.pen_obj_local_refresh == 0):
-            idx = nearest_to_hand(vote_all[0], cfg.vote_local)
+            idx = nearest_by_spheres(sd, vote_all[0][None].expand(B, -1, -1), cfg.vote_local)
             vote = (vote_all[0][idx], vote_all[1][idx])
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
-                                         rot.detach(), full_q(qa.detach()), cfg.pen_obj_k or len(geom.points))
+                                         rot.detach(), sd.q, cfg.pen_obj_k or len(geom.points), state=sd)
         weights = phases[(voting or not use_vote, step >= spen_from)]
         # the exactly measured candidates are re-chosen every few steps (step 0 included) and when the set they
         # are drawn from changes
         refresh = (step % cfg.pen_obj_rank_every == 0 or step == spen_from
                    or (use_local and step % cfg.pen_obj_local_refresh == 0))
         if use_touch and refresh:
-            cand = touch_candidates(hand, geom, pos.detach(), rot.detach(), full_q(qa.detach()), init, weights,
-                                    local, cfg.spen_surface_k)
-        edge_due = use_edge and refresh  # grasp_energies then chooses them at this pose (warm["edge_candidates"])
-        step_cand = {**(cand or {}), **edge_cand} if use_edge and not edge_due else cand
-        terms = grasp_energies(hand, geom, pos, rot, full_q(qa), init, weights, ridx, cfg.pen_k, cfg.pen_obj_k,
+            cand = touch_candidates(hand, geom, pos.detach(), rot.detach(), sd.q, init, weights, local,
+                                    cfg.spen_surface_k, state=sd)
+        # the edge term's candidates: grasp_energies chooses them at this pose on a refresh (left in warm), the
+        # steps between reuse them
+        step_cand = {**(cand or {}), **(edge_cand or {})} if not refresh else cand
+        terms = grasp_energies(hand, geom, pos, rot, q_full, init, weights, ridx, cfg.pen_k, cfg.pen_obj_k,
                                object_points=near, local_points=local, local_off=local_off, warm=warm,
-                               designated=designated, vote_points=vote, candidates=step_cand)
-        if edge_due:
-            edge_cand = warm.pop("edge_candidates")
+                               designated=designated, vote_points=vote, candidates=step_cand, state=st)
+        if refresh:
+            edge_cand = warm.pop("edge_candidates", None)
         loss = _total(terms, cfg.weights, pen_scale).sum()
         opt.zero_grad(set_to_none=True)
         loss.backward()

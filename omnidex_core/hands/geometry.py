@@ -322,7 +322,8 @@ def _max_last(x):
 
 
 def _primitive_distance(kind: int, q, params):
-    """Signed distance (B, N, G) of points q (B, N, G, 3) in each primitive's frame, all of one ``kind``."""
+    """Signed distance (B, N, G) of points q (B, N, G, 3) in each primitive's frame, all of one ``kind``
+    (``params`` (G, 3)); or (B, N) of points (B, N, 3), each in its own primitive's frame (``params`` (B, N, 3))."""
     import torch
 
     eps = 1e-12
@@ -330,9 +331,10 @@ def _primitive_distance(kind: int, q, params):
         d = q.abs() - params
         return _sum3(d.clamp(min=0).square()).add(eps).sqrt() + _max_last(d).clamp(max=0)
     if kind == 1:  # sphere
-        return _sum3(q.square()).add(eps).sqrt() - params[:, 0]
+        return _sum3(q.square()).add(eps).sqrt() - params[..., 0]
     # cylinder along z
-    dc = torch.stack([q[..., :2].square().sum(-1).add(eps).sqrt() - params[:, 0], q[..., 2].abs() - params[:, 1]], -1)
+    dc = torch.stack([q[..., :2].square().sum(-1).add(eps).sqrt() - params[..., 0], q[..., 2].abs() - params[..., 1]],
+                     -1)
     return dc.clamp(min=0).square().sum(-1).add(eps).sqrt() + _max_last(dc).clamp(max=0)
 
 

@@ -13,7 +13,7 @@ Shapes: ``B`` configurations, ``n_dof`` actuated joints (annotation order), ``n_
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -23,8 +23,8 @@ import torch
 from .annotation import REGION_KINDS, HandAnnotation
 from .description import HandDescription, load_description
 from .errors import HandShapeError
-from .geometry import (covering_spheres, edge_samples, hull_distance_torch, hull_table, primitive_table,
-                       sample_surface, signed_distance_torch)
+from .geometry import (_primitive_distance, covering_spheres, edge_samples, hull_distance_torch, hull_table,
+                       primitive_table, sample_surface, signed_distance_torch)
 from .rotation import as_rotation_matrix
 
 __all__ = ["HandModel", "HandState", "HandMeta", "ContactRegion", "load_hand"]
@@ -87,6 +87,12 @@ class HandState:
     @property
     def batch_size(self) -> int:
         return self.q.shape[0]
+
+    def detached(self) -> "HandState":
+        """The same state with every tensor detached from the autograd graph (for no-grad rankings that share a
+        differentiable forward pass)."""
+        return HandState(**{f: (v.detach() if isinstance(v, torch.Tensor) else v)
+                            for f, v in ((f.name, getattr(self, f.name)) for f in fields(self))})
 
     def link(self, name: str) -> torch.Tensor:
         """T_world_link (B, 4, 4) of one link by name."""
@@ -529,24 +535,29 @@ class HandModel:
         R, t = T[:, :3, :3], T[:, :3, 3]
         return (R @ self._t_palm_center + t, R @ self._t_palm_normal, R @ self._t_palm_approach)
 
-    def _geom_distances(self, state: HandState, points: torch.Tensor, links: tuple[int, ...] | None = None
-                        ) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    def _subset(self, links: tuple[int, ...] | None) -> tuple[Any, Any]:
+        """Indices into the primitive and hull tables of the shapes of ``links`` (all shapes: two slices)."""
+        if links is None:
+            return slice(None), slice(None)
+        if links not in self._subset_cache:
+            want = torch.tensor(links, dtype=torch.long, device=self.device)
+            self._subset_cache[links] = (torch.isin(self._t_prim_link, want).nonzero()[:, 0],
+                                         torch.isin(self._t_hull_link, want).nonzero()[:, 0])
+        return self._subset_cache[links]
+
+    def _geom_distances(self, state: HandState, points: torch.Tensor, links: tuple[int, ...] | None = None,
+                        link_transforms: torch.Tensor | None = None) -> list[tuple[torch.Tensor, torch.Tensor]]:
         """[(distance (B, N, G), link index (G,))] for the primitives and for the convex hulls (of ``links``
-        only, when given: link indices into ``meta.link_names``)."""
+        only, when given: link indices into ``meta.link_names``); ``link_transforms``: instead of the state's."""
         out = []
-        prim = hull = slice(None)
-        if links is not None:
-            if links not in self._subset_cache:
-                want = torch.tensor(links, dtype=torch.long, device=self.device)
-                self._subset_cache[links] = (torch.isin(self._t_prim_link, want).nonzero()[:, 0],
-                                             torch.isin(self._t_hull_link, want).nonzero()[:, 0])
-            prim, hull = self._subset_cache[links]
+        prim, hull = self._subset(links)
+        T_links = state.link_transforms if link_transforms is None else link_transforms
         if len(self._t_prim_kind[prim]):
-            Tinv = self._t_prim_Tinv[prim][None] @ _rigid_inverse(state.link_transforms[:, self._t_prim_link[prim]])
+            Tinv = self._t_prim_Tinv[prim][None] @ _rigid_inverse(T_links[:, self._t_prim_link[prim]])
             out.append((signed_distance_torch(points, Tinv, self._t_prim_kind[prim], self._t_prim_params[prim]),
                         self._t_prim_link[prim]))
         if len(self._t_hull_link[hull]):
-            Tinv = self._t_hull_Tinv[hull][None] @ _rigid_inverse(state.link_transforms[:, self._t_hull_link[hull]])
+            Tinv = self._t_hull_Tinv[hull][None] @ _rigid_inverse(T_links[:, self._t_hull_link[hull]])
             out.append((hull_distance_torch(points, Tinv, self._t_hull_planes[hull]), self._t_hull_link[hull]))
         return out
 
@@ -556,12 +567,57 @@ class HandModel:
         (``links``: to the named links' geometry only, evaluating just their shapes; inf where they have none).
 
         Boxes, cylinders and spheres are exact; a collision mesh is its convex hull (exact inside, a lower bound
-        of the distance outside, near the hull's edges)."""
+        of the distance outside, near the hull's edges). Under autograd the nearest shape of each point is found
+        without it and only that shape's distance is differentiated (the same value; the gradient of the
+        minimum)."""
         idx = None if links is None else tuple(sorted({self.meta.link_names.index(n) for n in links}))
+        if torch.is_grad_enabled() and (points.requires_grad or state.link_transforms.requires_grad):
+            return self._nearest_shape_distance(state, points, idx)
         best = points.new_full(points.shape[:2], float("inf"))
         for d, _ in self._geom_distances(state, points, idx):
             best = torch.minimum(best, d.amin(-1))
         return best
+
+    def _nearest_shape_distance(self, state: HandState, points: torch.Tensor, links: tuple[int, ...] | None
+                                ) -> torch.Tensor:
+        """:meth:`signed_distance` with autograd through the nearest shape of each point only."""
+        prim, hull = self._subset(links)
+        p_idx = torch.arange(len(self._t_prim_kind), device=self.device)[prim]
+        h_idx = torch.arange(len(self._t_hull_link), device=self.device)[hull]
+        B, N = points.shape[:2]
+        if not len(p_idx) and not len(h_idx):
+            return points.new_full((B, N), float("inf"))
+        with torch.no_grad():  # which shape is nearest (columns: the primitives, then the hulls)
+            d = torch.cat([g for g, _ in self._geom_distances(state, points.detach(), links,
+                                                               state.link_transforms.detach())], -1)
+            j = d.argmin(-1)  # (B, N)
+        n_p = len(p_idx)
+        out = None
+        if n_p:
+            g = p_idx[j.clamp(max=n_p - 1)]  # (B, N) primitive of each point (any, for a point nearest a hull)
+            q = self._in_shape_frame(state, points, self._t_prim_link[g], self._t_prim_Tinv[g])
+            kind, params = self._t_prim_kind[g], self._t_prim_params[g]
+            kinds = self._t_prim_kind[p_idx].unique().tolist()
+            for k in kinds:
+                dk = _primitive_distance(k, q, params)
+                out = dk if out is None else torch.where(kind == k, dk, out)
+        if len(h_idx):
+            h = h_idx[(j - n_p).clamp(min=0, max=len(h_idx) - 1)]
+            q = self._in_shape_frame(state, points, self._t_hull_link[h], self._t_hull_Tinv[h])
+            planes = self._t_hull_planes[h]  # (B, N, F, 4)
+            dh = ((planes[..., :3] * q[..., None, :]).sum(-1) - planes[..., 3]).amax(-1)
+            out = dh if out is None else torch.where(j >= n_p, dh, out)
+        return out
+
+    @staticmethod
+    def _in_shape_frame(state: HandState, points: torch.Tensor, link: torch.Tensor, T_geom_inv: torch.Tensor
+                        ) -> torch.Tensor:
+        """World points (B, N, 3) in the frame of one shape each: ``link`` (B, N) its link, ``T_geom_inv``
+        (B, N, 4, 4) link frame -> shape frame."""
+        B, N = link.shape
+        T = state.link_transforms.gather(1, link.reshape(B, N, 1, 1).expand(B, N, 4, 4))  # (B, N, 4, 4)
+        p_link = ((points - T[..., :3, 3]).unsqueeze(-2) @ T[..., :3, :3]).squeeze(-2)  # R^T (p - t)
+        return (T_geom_inv[..., :3, :3] @ p_link.unsqueeze(-1)).squeeze(-1) + T_geom_inv[..., :3, 3]
 
     def group_signed_distance(self, state: HandState, points: torch.Tensor, groups: Sequence[Sequence[str]]
                               ) -> torch.Tensor:

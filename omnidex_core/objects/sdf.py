@@ -68,6 +68,11 @@ class SDFGrid:
         self._index = None
         shape = torch.tensor(self.values.shape, dtype=torch.float32, device=self.values.device)
         self._upper = shape - 1
+        _, ny, nz = self.values.shape
+        dev = self.values.device
+        self._strides = torch.tensor([ny * nz, nz, 1], dtype=torch.long, device=dev)
+        self._corners = torch.tensor([(dx * ny + dy) * nz + dz for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)],
+                                     dtype=torch.long, device=dev)
 
     # -- construction ----------------------------------------------------------------------------------------
     @classmethod
@@ -191,52 +196,43 @@ class SDFGrid:
             raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
         batch = pts.shape[:-1]
         flat = pts.reshape(-1, 3)
-        d, g = self._trilinear(flat, grad_differentiable, gradient)
-        out = self._outside_mask(flat)
+        d, g, out = self._trilinear(flat, grad_differentiable, gradient)
         if out.any():
             d, g = self._fill_outside(flat, out, d, g, exact_outside)
         return SDFQuery(d.reshape(batch).to(pts.dtype), None if g is None else g.reshape(*batch, 3).to(pts.dtype))
 
-    def _outside_mask(self, flat: "torch.Tensor") -> "torch.Tensor":
-        import torch
-
-        g = (flat.detach().to(self.values.device, torch.float32) - self.origin) / self.voxel
-        return ((g < 0) | (g > self._upper)).any(-1)
-
     def _trilinear(self, flat: "torch.Tensor", grad_differentiable: bool = False, gradient: bool = True
-                   ) -> tuple["torch.Tensor", "torch.Tensor | None"]:
+                   ) -> tuple["torch.Tensor", "torch.Tensor | None", "torch.Tensor"]:
+        """Distance (N,), its gradient (N, 3) (None unless ``gradient``) and the (N,) mask of the points outside
+        the grid box, from the 8 corners of each point's cell (points outside: their clamped cell)."""
         import torch
 
         p = flat.to(self.values.device, torch.float32)
         g = (p - self.origin) / self.voxel
+        gd = g.detach()
+        out = ((gd < 0) | (gd > self._upper)).any(-1)
         g = torch.minimum(torch.clamp(g, min=0.0), self._upper - 1e-4)
         i0 = torch.floor(g.detach()).long()
         f = g - i0
-        nx, ny, nz = self.values.shape
-        v = self.values.reshape(-1)
-        base = (i0[:, 0] * ny + i0[:, 1]) * nz + i0[:, 2]
-        # the 8 corners in one index_select (not v[idx]: the same values in about half the time on the CPU)
-        corners = torch.tensor([(dx * ny + dy) * nz + dz for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)],
-                               device=base.device)
-        c = v.index_select(0, (base[:, None] + corners).reshape(-1)).view(-1, 8).unbind(1)
-        c000, c001, c010, c011, c100, c101, c110, c111 = c
-        fx, fy, fz = f[:, 0], f[:, 1], f[:, 2]
-        c00 = c000 + (c100 - c000) * fx
-        c01 = c001 + (c101 - c001) * fx
-        c10 = c010 + (c110 - c010) * fx
-        c11 = c011 + (c111 - c011) * fx
-        c0 = c00 + (c10 - c00) * fy
-        c1 = c01 + (c11 - c01) * fy
-        d = c0 + (c1 - c0) * fz
+        base = (i0 * self._strides).sum(-1)
+        # the 8 corners in one index_select (not v[idx]: the same values in about half the time on the CPU),
+        # as (N, x, y, z) with 0 / 1 the lower / upper node along each axis
+        c = self.values.reshape(-1).index_select(0, (base[:, None] + self._corners).reshape(-1)).view(-1, 2, 2, 2)
+        fx, fy, fz = f[:, 0, None, None], f[:, 1, None], f[:, 2]
+        cx = torch.lerp(c[:, 0], c[:, 1], fx)  # (N, y, z): interpolated along x
+        cy = torch.lerp(cx[:, 0], cx[:, 1], fy)  # (N, z)
+        d = torch.lerp(cy[:, 0], cy[:, 1], fz)
         if not gradient:
-            return d, None
-        with contextlib.nullcontext() if grad_differentiable else torch.no_grad():
-            gx = ((1 - fy) * (1 - fz) * (c100 - c000) + fy * (1 - fz) * (c110 - c010)
-                  + (1 - fy) * fz * (c101 - c001) + fy * fz * (c111 - c011))
-            gy = (c10 - c00) * (1 - fz) + (c11 - c01) * fz
-            gz = c1 - c0
+            return d, None, out
+        with contextlib.nullcontext() if grad_differentiable else torch.no_grad():  # the trilinear field's gradient
+            dx = c[:, 1] - c[:, 0]
+            dxy = torch.lerp(dx[:, 0], dx[:, 1], fy)
+            gx = torch.lerp(dxy[:, 0], dxy[:, 1], fz)
+            dy = cx[:, 1] - cx[:, 0]
+            gy = torch.lerp(dy[:, 0], dy[:, 1], fz)
+            gz = cy[:, 1] - cy[:, 0]
             grad = torch.stack([gx, gy, gz], -1) / self.voxel
-        return d, grad
+        return d, grad, out
 
     def _fill_outside(self, flat, out, d, g, exact: bool):
         import torch
@@ -255,7 +251,7 @@ class SDFGrid:
             lo = self.origin
             hi = self.origin + self._upper * self.voxel
             clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
-            dc, gc = self._trilinear(clamped, gradient=g is not None)
+            dc, gc, _ = self._trilinear(clamped, gradient=g is not None)
             delta = po - clamped
             dist_box = delta.norm(dim=-1).clamp_min(1e-12)
             d_out = dc.detach() + dist_box
