@@ -581,9 +581,13 @@ class HandModel:
     def _nearest_shape_distance(self, state: HandState, points: torch.Tensor, links: tuple[int, ...] | None
                                 ) -> torch.Tensor:
         """:meth:`signed_distance` with autograd through the nearest shape of each point only."""
-        prim, hull = self._subset(links)
-        p_idx = torch.arange(len(self._t_prim_kind), device=self.device)[prim]
-        h_idx = torch.arange(len(self._t_hull_link), device=self.device)[hull]
+        key = ("shapes", links)
+        if key not in self._subset_cache:  # the shapes' table indices and primitive kinds, once per link subset
+            prim, hull = self._subset(links)
+            p_idx = torch.arange(len(self._t_prim_kind), device=self.device)[prim]
+            self._subset_cache[key] = (p_idx, torch.arange(len(self._t_hull_link), device=self.device)[hull],
+                                       tuple(self._t_prim_kind[p_idx].unique().tolist()))
+        p_idx, h_idx, kinds = self._subset_cache[key]
         B, N = points.shape[:2]
         if not len(p_idx) and not len(h_idx):
             return points.new_full((B, N), float("inf"))
@@ -597,7 +601,6 @@ class HandModel:
             g = p_idx[j.clamp(max=n_p - 1)]  # (B, N) primitive of each point (any, for a point nearest a hull)
             q = self._in_shape_frame(state, points, self._t_prim_link[g], self._t_prim_Tinv[g])
             kind, params = self._t_prim_kind[g], self._t_prim_params[g]
-            kinds = self._t_prim_kind[p_idx].unique().tolist()
             for k in kinds:
                 dk = _primitive_distance(k, q, params)
                 out = dk if out is None else torch.where(kind == k, dk, out)
