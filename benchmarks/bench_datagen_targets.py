@@ -44,6 +44,8 @@ def main() -> None:
     ap.add_argument("--per-type", type=int, default=2)
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--group", type=int, default=4, help="units of one type optimised in one batch (1: one at a "
+                    "time, as before session 19; the same grasps)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=None)
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1,resist=10' "
@@ -73,7 +75,7 @@ def main() -> None:
                          states=parse_states([kv for kv in args.states.split(",") if kv.strip()]))
     device = resolve_device(args.device)
     t0 = time.perf_counter()
-    run = run_generate(out, cfg, workers=args.workers, device=device)
+    run = run_generate(out, cfg, workers=args.workers, device=device, group=args.group)
     wall = time.perf_counter() - t0
     m = metrics_for_dataset(out)
     console = Console(width=120)

@@ -192,13 +192,14 @@ def _progress_bar(label: str, disable: bool):
 
 
 def _run(out: Path, cfg, executor: str, workers: int, ray_address: Optional[str], quiet: bool, label: str,
-         device: str = "cpu"):
+         device: str = "cpu", group: int = 4):
     from ..datagen.pipeline import run_generate
 
     with _progress_bar(label, quiet) as bar:
         task = bar.add_task(label, total=None)
         return run_generate(out, cfg, executor=executor, workers=workers, ray_address=ray_address,
-                            progress=lambda d, t: bar.update(task, completed=d, total=t), device=device)
+                            progress=lambda d, t: bar.update(task, completed=d, total=t), device=device,
+                            group=group)
 
 
 def _metrics(path: Path):
@@ -224,6 +225,8 @@ def attach(app: typer.Typer) -> None:
         executor: str = typer.Option("local", "--executor", help="local (process pool) | ray"),
         ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Ray cluster (default: local Ray)."),
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
+        group: int = typer.Option(4, "--group", min=1, help="Units of one grasp type (on different objects) a "
+                                  "worker optimises in one batch: the same grasps, fewer seconds per grasp."),
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
                                             "method's: 300 ours, 6000 DexGraspNet)."),
@@ -277,7 +280,7 @@ def attach(app: typer.Typer) -> None:
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
                              sampler={"contacts": c} if (c := parse_contacts(contacts)) else {},
                              states=parse_states(states))
-        run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device())
+        run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device(), group)
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
                    "validated": run.validated, "elapsed_s": run.elapsed_s,

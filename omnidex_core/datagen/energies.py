@@ -245,10 +245,10 @@ def edge_candidates(state: "HandState", sdf: "SDFGrid", links: Tensor, creases: 
     j = torch.where(member[None], d[:, None], torch.full_like(d[:, None], float("inf"))).argmin(-1)  # (B, L')
     idx = sel[j]
     out = {"edge": idx, "edge_gap": d.gather(1, j)}
-    if len(creases):
+    if creases.shape[-2]:
         p = state.surface_points.gather(1, idx[..., None].expand(-1, -1, 3))
-        out["edge_creases"] = torch.cdist(p, creases[None].expand(len(p), -1, -1)).topk(
-            min(k, len(creases)), dim=-1, largest=False).indices
+        cr = creases if creases.dim() == 3 else creases[None].expand(len(p), -1, -1)
+        out["edge_creases"] = torch.cdist(p, cr).topk(min(k, creases.shape[-2]), dim=-1, largest=False).indices
     return out
 
 
@@ -261,10 +261,14 @@ def edge_contact(state: "HandState", creases: Tensor, radius: float, candidates:
     is rounded (the direction to the edge) while a simulator's contact takes a face's normal, so contacts that
     balance in the model push the object away."""
     idx = candidates["edge"]
-    if not len(creases) or not idx.shape[1]:
+    if not creases.shape[-2] or not idx.shape[1]:
         return state.q.new_zeros(state.q.shape[0])
     p = state.surface_points.gather(1, idx[..., None].expand(-1, -1, 3))  # (B, L', 3)
-    e = creases[candidates["edge_creases"]]  # (B, L', k, 3)
+    ec = candidates["edge_creases"]
+    if creases.dim() == 3:  # per row (B, E, 3)
+        e = creases[torch.arange(len(ec), device=ec.device)[:, None, None], ec]
+    else:
+        e = creases[ec]  # (B, L', k, 3)
     d = (p[:, :, None] - e).norm(dim=-1).amin(-1)
     return (torch.relu(radius - d) * (candidates["edge_gap"] < reach).to(d.dtype)).sum(-1)
 
@@ -337,14 +341,16 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
     pts = state.surface_points
     if k is not None and k < pts.shape[1]:
         with torch.no_grad():  # rank: outside the grid box the box distance is a lower bound, skip the lookup
-            flat = pts.detach().reshape(-1, 3)
-            b = torch.as_tensor(sdf.bounds, dtype=flat.dtype, device=flat.device)
-            box = (torch.relu(b[0] - flat) + torch.relu(flat - b[1])).norm(dim=-1)
+            box = sdf.box_distance(pts.detach())  # (B, P)
             inside = box == 0
             d_all = box + 1.0
             if inside.any():
-                d_all[inside] = sdf.distance(flat[inside], exact_outside=False)
-            d_all = d_all.view(pts.shape[:2])
+                if inside.all():  # every sample in the grid box (also what a stacked grid needs: whole rows)
+                    d_all = sdf.distance(pts.detach(), exact_outside=False)
+                elif hasattr(sdf, "rows"):
+                    d_all = torch.where(inside, sdf.distance(pts.detach(), exact_outside=False), d_all)
+                else:
+                    d_all[inside] = sdf.distance(pts.detach()[inside], exact_outside=False)
         idx = d_all.topk(k, dim=-1, largest=False).indices
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(margin - sdf.distance(pts, exact_outside=False))
@@ -427,15 +433,16 @@ def off_part_contact(state: "HandState", hand: "HandModel", object_points: Tenso
     return (torch.relu(delta - dist) * msk.to(pts.dtype)).sum(-1)
 
 
-def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: Tensor, part: int, n_parts: int,
+def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: Tensor, part: "int | Tensor",
+                n_parts: int,
                 delta: float = 0.003, tau: float = 0.001, margin: float = 4.0,
                 designated: Tensor | None = None) -> Tensor:
     """Hinge on the realised affordance vote (``semantics.realised_semantics``: the part with the most object
     samples within ``delta`` of the hand) -> (B,) in samples.
 
     points (B, N, 3) object samples near the hand, labels (B, N) their part index (of ``n_parts``), ``part`` the
-    target part's index. Each sample counts sigmoid((delta - d) / tau) for its signed distance d to the hand
-    (soft version of the vote's indicator); the term is relu(max count over the other parts - count on the
+    target part's index (or (B,) per row, -1 = no vote on that row). Each sample counts sigmoid((delta - d) /
+    tau) for its signed distance d to the hand (soft version of the vote's indicator); the term is relu(max count over the other parts - count on the
     target part + margin): 0 once the target part leads by ``margin`` samples, and while it does not, its gradient
     moves the hand off the other parts and onto the target part. ``designated`` (L,) bool: links that the term
     does not push off the other parts (their distance to those samples is held fixed, so the designated fingers
@@ -446,9 +453,15 @@ def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: T
     else:
         d_des = hand.signed_distance(state, points, links=_link_names(hand, designated))
         d_und = hand.signed_distance(state, points, links=_link_names(hand, ~designated))
-        d = torch.minimum(d_und, torch.where(labels == part, d_des, d_des.detach()))
+        on_part = labels == (part[:, None] if isinstance(part, Tensor) else part)
+        d = torch.minimum(d_und, torch.where(on_part, d_des, d_des.detach()))
     w = torch.sigmoid((delta - d) / tau)
     counts = w.new_zeros(w.shape[0], n_parts).scatter_add(1, labels, w)
+    if isinstance(part, Tensor):  # per row; -1: no vote on that row
+        p = part.clamp_min(0)
+        on = counts.gather(1, p[:, None])[:, 0]
+        off = counts.masked_fill(torch.arange(n_parts, device=w.device) == p[:, None], float("-inf")).amax(-1)
+        return torch.relu(off - on + margin) * (part >= 0).to(w.dtype)
     on = counts[:, part]
     off = counts.masked_fill(torch.arange(n_parts, device=w.device) == part, float("-inf")).amax(-1)
     return torch.relu(off - on + margin)

@@ -24,6 +24,7 @@ each point's nearest shape (``HandModel.signed_distance``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Literal
 
 import torch
@@ -42,7 +43,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
     from ..objects.sdf import SDFGrid
 
-__all__ = ["OptimConfig", "optimise", "grasp_energies", "touch_candidates",
+__all__ = ["OptimConfig", "optimise", "optimise_many", "can_batch", "grasp_energies", "touch_candidates",
            "ObjectGeometry", "object_geometry", "nearest_object_points"]
 
 _PEN_TERMS = ("pen", "pen_obj")
@@ -112,11 +113,14 @@ class OptimConfig(BaseModel):
 
 class ObjectGeometry:
     """What the energies need of an object: its SDF grid, surface samples and sharp convex edges (torch, object
-    frame)."""
+    frame). A geometry made by :meth:`stack` holds several objects, one per batch row (points (B, N, 3), labels
+    (B, N) indices into the concatenated ``part_names``, ``com`` (B, 3), ``creases`` (B, E, 3), a
+    :class:`~omnidex_core.objects.sdf.StackedSDF`), so grasps on several objects optimise in one batch."""
 
     def __init__(self, sdf: "SDFGrid", points: torch.Tensor, normals: torch.Tensor,
                  labels: torch.Tensor | None = None, part_names: tuple[str, ...] = (),
-                 com: torch.Tensor | None = None, creases: torch.Tensor | None = None):
+                 com: torch.Tensor | None = None, creases: torch.Tensor | None = None,
+                 target_part: torch.Tensor | None = None):
         self.sdf = sdf
         self.points = points  # (N, 3)
         self.normals = normals  # (N, 3)
@@ -125,6 +129,58 @@ class ObjectGeometry:
         self.com = com if com is not None else torch.zeros(3, dtype=points.dtype, device=points.device)  # (3,)
         # (E, 3) points along the convex creases (ObjectAsset.crease_points), for the edge term
         self.creases = creases if creases is not None else points.new_zeros((0, 3))
+        # stacked only: (B,) each row's target part (index into part_names; -1 = no part to vote for)
+        self.target_part = target_part
+
+    @property
+    def stacked(self) -> bool:
+        return self.points.dim() == 3
+
+    @property
+    def n_points(self) -> int:
+        return self.points.shape[-2]
+
+    def row_points(self, batch: int) -> torch.Tensor:
+        """(B, N, 3) every row's samples."""
+        return self.points if self.stacked else self.points[None].expand(batch, -1, -1)
+
+    def row_labels(self, batch: int) -> torch.Tensor | None:
+        """(B, N) every row's sample labels (None: unknown)."""
+        if self.labels is None:
+            return None
+        return self.labels if self.stacked else self.labels[None].expand(batch, -1)
+
+    @classmethod
+    def stack(cls, geoms: Sequence["ObjectGeometry"], parts: Sequence[str], sizes: Sequence[int]
+              ) -> "ObjectGeometry":
+        """One geometry for a batch whose first ``sizes[0]`` rows grasp ``geoms[0]`` (targeting its part
+        ``parts[0]``), the next ``sizes[1]`` ``geoms[1]``, and so on. Every object needs the same number of
+        samples and part labels; creases are padded with points 1 km away (never within reach of a hand)."""
+        from ..objects.sdf import StackedSDF
+
+        if not geoms or len(geoms) != len(parts) or len(geoms) != len(sizes):
+            raise ValueError("ObjectGeometry.stack: one part name and one row count per geometry")
+        if len({g.n_points for g in geoms}) != 1 or any(g.stacked or g.labels is None for g in geoms):
+            raise ValueError("ObjectGeometry.stack: single-object geometries with labels and equal sample counts")
+        dev = geoms[0].points.device
+        rows = torch.repeat_interleave(torch.arange(len(geoms), device=dev),
+                                       torch.as_tensor(list(sizes), device=dev))
+        names: list[str] = []
+        offsets, targets = [], []
+        for k, (g, part) in enumerate(zip(geoms, parts)):
+            offsets.append(len(names))
+            targets.append(offsets[-1] + g.part_names.index(part)
+                           if len(g.part_names) >= 2 and part in g.part_names else -1)
+            names.extend(f"{k}:{n}" for n in g.part_names)
+        e_max = max(len(g.creases) for g in geoms)
+        far = geoms[0].points.new_full((3,), 1000.0)
+        creases = torch.stack([torch.cat([g.creases, far.expand(e_max - len(g.creases), 3)]) for g in geoms])
+        off = torch.as_tensor(offsets, device=dev)
+        return cls(StackedSDF([g.sdf for g in geoms], rows),
+                   torch.stack([g.points for g in geoms])[rows], torch.stack([g.normals for g in geoms])[rows],
+                   (torch.stack([g.labels for g in geoms]) + off[:, None])[rows], tuple(names),
+                   torch.stack([g.com for g in geoms])[rows], creases[rows],
+                   torch.as_tensor(targets, device=dev)[rows])
 
 
 def object_geometry(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, resolution: int = 96,
@@ -191,24 +247,26 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         terms["edge"] = edge_contact(st, geom.creases, w.edge_radius, ec)
     if w.pen:
         terms["pen"] = penetration_hand_into_object(st, geom.sdf, k=pen_k, margin=w.margin)
-    if w.pen_obj and len(geom.points):
+    B = q.shape[0]
+    if w.pen_obj and geom.n_points:
         terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points, margin=w.margin)
                             if object_points is not None
                             else penetration_object_into_hand(st, hand, local_points if local_points is not None
+                                                              else geom.row_points(B) if geom.stacked
                                                               else geom.points, k=pen_obj_k, margin=w.margin))
-    if w.off_part and len(geom.points):
+    if w.off_part and geom.n_points:
         off = local_off
         pts = local_points
         if off is None:
             off = _off_mask(geom, init)  # None: no target part (or no part labels)
-            pts = geom.points[None].expand(q.shape[0], -1, -1)
-            off = None if off is None else off[None].expand(q.shape[0], -1)
+            pts = geom.row_points(B)
+            off = None if off is None else off if geom.stacked else off[None].expand(B, -1)
         if off is not None and bool(off.any()):
             if designated is None:
                 designated = designated_links(hand, init.target_regions)
             terms["off_part"] = off_part_contact(st, hand, pts, off, w.off_part_delta, k=pen_obj_k,
                                                  exclude_links=designated)
-    if w.vote and _vote_part(geom, init) is not None and len(geom.points):
+    if w.vote and _vote_part(geom, init) is not None and geom.n_points:
         if vote_points is None:
             vote_points = _vote_samples(geom, OptimConfig.model_fields["vote_points"].default, q.shape[0])
         if w.vote_hold_designated and designated is None:
@@ -216,12 +274,12 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         terms["vote"] = vote_margin(st, hand, vote_points[0], vote_points[1], _vote_part(geom, init),
                                     len(geom.part_names), w.vote_delta, w.vote_tau, w.vote_margin,
                                     vote_held_links(hand, designated, w))
-    if w.palm and init.config.palm_contact and len(geom.points):
-        pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
+    if w.palm and init.config.palm_contact and geom.n_points:
+        pts = local_points if local_points is not None else geom.row_points(B)
         terms["palm"] = palm_touch(st, hand, pts, w.margin)
     cand = candidates or {}
-    if _finger_term_on(w, init) and len(geom.points):
-        pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
+    if _finger_term_on(w, init) and geom.n_points:
+        pts = local_points if local_points is not None else geom.row_points(B)
         terms["finger"] = finger_touch(st, hand, pts, init.config.active_fingers, w.margin,
                                        index=cand.get("finger"), active=cand.get("finger_active"))
     if w.spen:
@@ -250,8 +308,8 @@ def touch_candidates(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.T
         return out
     st = state if state is not None else hand.forward(wrist_pos, wrist_rot, q,
                                                       with_surface=bool(weights.spen_surface))
-    if _finger_term_on(weights, init) and len(geom.points):
-        pts = local_points if local_points is not None else geom.points[None].expand(q.shape[0], -1, -1)
+    if _finger_term_on(weights, init) and geom.n_points:
+        pts = local_points if local_points is not None else geom.row_points(q.shape[0])
         out["finger"] = finger_candidates(st, hand, pts, init.config.active_fingers)
         out["finger_active"] = finger_gaps(st, hand, pts, init.config.active_fingers, out["finger"]) > weights.margin
     if weights.spen_surface:
@@ -261,7 +319,7 @@ def touch_candidates(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.T
 
 def _edge_term_on(w: EnergyWeights, geom: ObjectGeometry, init: InitialPoses) -> bool:
     """Whether the ``edge`` term applies: pad and side types on an object with creases."""
-    return bool(w.edge and len(geom.creases) and len(init.target_regions) and init.config.opposition != "palm")
+    return bool(w.edge and geom.creases.shape[-2] and len(init.target_regions) and init.config.opposition != "palm")
 
 
 def _finger_term_on(w: EnergyWeights, init: InitialPoses) -> bool:
@@ -271,22 +329,41 @@ def _finger_term_on(w: EnergyWeights, init: InitialPoses) -> bool:
 
 def _vote_samples(geom: ObjectGeometry, n: int, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
     """The first ``n`` samples of ``geom`` and their part labels, for every grasp: (B, n, 3), (B, n)."""
-    n = min(len(geom.points), n)
-    return geom.points[None, :n].expand(batch, -1, -1), geom.labels[None, :n].expand(batch, -1)
+    n = min(geom.n_points, n)
+    return geom.row_points(batch)[:, :n], geom.row_labels(batch)[:, :n]
 
 
-def _vote_part(geom: ObjectGeometry, init: InitialPoses) -> int | None:
-    """Index of the configuration's target part among ``geom.part_names`` (None: no vote to keep)."""
+def _vote_part(geom: ObjectGeometry, init: InitialPoses) -> int | torch.Tensor | None:
+    """Index of the configuration's target part among ``geom.part_names`` (None: no vote to keep); for a stacked
+    geometry (B,) per row (-1: no vote on that row)."""
+    if geom.stacked:
+        tp = geom.target_part
+        return tp if tp is not None and bool((tp >= 0).any()) else None
     if geom.labels is None or len(geom.part_names) < 2 or init.config.part not in geom.part_names:
         return None
     return geom.part_names.index(init.config.part)
 
 
 def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
-    """(N,) bool: geom samples on parts other than the configuration's target part (None: not applicable)."""
+    """(N,) bool: geom samples on parts other than the configuration's target part (None: not applicable); for a
+    stacked geometry (B, N) (all False on rows without a target part)."""
+    if geom.stacked:
+        tp = geom.target_part
+        if tp is None or geom.labels is None:
+            return None
+        return (geom.labels != tp[:, None]) & (tp[:, None] >= 0)
     if geom.labels is None or init.config.part not in geom.part_names:
         return None
     return geom.labels != geom.part_names.index(init.config.part)
+
+
+def _take(x: torch.Tensor, idx: torch.Tensor, stacked: bool) -> torch.Tensor:
+    """Samples ``x`` ((N, ...) shared, or (B, N, ...) per row when ``stacked``) at per-row indices ``idx`` (B, k)."""
+    if not stacked:
+        return x[idx]
+    if x.dim() == 2:
+        return x.gather(1, idx)
+    return x.gather(1, idx[..., None].expand(-1, -1, *x.shape[2:]))
 
 
 @torch.no_grad()
@@ -349,19 +426,22 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         q[:, active] = qa_
         return q
 
-    use_pen_obj = bool(cfg.weights.pen_obj) and len(geom.points) > 0
-    use_local = use_pen_obj and cfg.pen_obj_local is not None and cfg.pen_obj_local < len(geom.points)
+    use_pen_obj = bool(cfg.weights.pen_obj) and geom.n_points > 0
+    use_local = use_pen_obj and cfg.pen_obj_local is not None and cfg.pen_obj_local < geom.n_points
+    stacked = geom.stacked
+    all_points = geom.row_points(B)
     near = local = local_off = None
     warm: dict = {}
     off_all = _off_mask(geom, init)
     designated = designated_links(hand, init.target_regions)
-    use_vote = bool(cfg.weights.vote) and _vote_part(geom, init) is not None and len(geom.points) > 0
+    use_vote = bool(cfg.weights.vote) and _vote_part(geom, init) is not None and geom.n_points > 0
     vote_from = int(math.ceil(cfg.vote_start * cfg.steps))
     spen_from = int(math.ceil(cfg.spen_surface_start * cfg.steps))
     phases = {(v, sp): cfg.weights.model_copy(update={**({} if v else {"vote": 0.0}),
                                                      **({} if sp else {"spen_surface": 0.0})})
               for v in (False, True) for sp in (False, True)}
-    vote_all = (geom.points[:cfg.vote_points], geom.labels[:cfg.vote_points]) if use_vote else None
+    vote_all = ((geom.points[..., :cfg.vote_points, :], geom.labels[..., :cfg.vote_points]) if use_vote
+                else None)
     vote = None
     use_touch = _finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)  # candidates: every few steps
     cand: dict[str, torch.Tensor] | None = None
@@ -379,15 +459,17 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         st = hand.forward(pos, rot, q_full, with_surface=with_surface)
         sd = st.detached()
         if use_local and step % cfg.pen_obj_local_refresh == 0:
-            idx = nearest_by_spheres(sd, geom.points[None].expand(B, -1, -1), cfg.pen_obj_local)
-            local, local_off = geom.points[idx], (off_all[idx] if off_all is not None else None)
+            idx = nearest_by_spheres(sd, all_points, cfg.pen_obj_local)
+            local, local_off = _take(geom.points, idx, stacked), (_take(off_all, idx, stacked)
+                                                                  if off_all is not None else None)
         voting = use_vote and step >= vote_from
         if voting and (vote is None or step % cfg.pen_obj_local_refresh == 0):
-            idx = nearest_by_spheres(sd, vote_all[0][None].expand(B, -1, -1), cfg.vote_local)
-            vote = (vote_all[0][idx], vote_all[1][idx])
+            idx = nearest_by_spheres(sd, vote_all[0] if stacked else vote_all[0][None].expand(B, -1, -1),
+                                     cfg.vote_local)
+            vote = (_take(vote_all[0], idx, stacked), _take(vote_all[1], idx, stacked))
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
             near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
-                                         rot.detach(), sd.q, cfg.pen_obj_k or len(geom.points), state=sd)
+                                         rot.detach(), sd.q, cfg.pen_obj_k or geom.n_points, state=sd)
         weights = phases[(voting or not use_vote, step >= spen_from)]
         # the exactly measured candidates are re-chosen every few steps (step 0 included) and when the set they
         # are drawn from changes
@@ -420,9 +502,60 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         terms["total"] = _total(terms, cfg.weights)
         st = hand.forward(pos, R, q, with_surface=True)
         terms["pen_depth"] = penetration_hand_into_object(st, geom.sdf, reduce="max")
-        if len(geom.points):
+        if geom.n_points:
             near = nearest_object_points(hand, geom.points, pos, R, q, 16)
             terms["pen_obj_depth"] = penetration_object_into_hand(st, hand, near, reduce="max")
         else:
             terms["pen_obj_depth"] = torch.zeros(B, dtype=dt, device=dev)
     return OptimResult(pos.detach().clone(), R.detach().clone(), q.detach().clone(), terms, init)
+
+
+def _batch_key(init: InitialPoses) -> tuple:
+    """What grasps must share to be optimised in one batch: everything of the configuration but the target part
+    (the type, its designated regions, the joints that move)."""
+    c = init.config
+    return (c.feix_id, c.opposition, c.palm_contact, tuple(c.active_fingers), tuple(init.target_regions),
+            tuple(init.active_joints.bool().tolist()), init.q.shape[1], init.target_points.shape[1])
+
+
+def can_batch(inits: Sequence[InitialPoses]) -> bool:
+    """Whether :func:`optimise_many` can optimise these units together (same type, regions and moving joints)."""
+    return len({_batch_key(i) for i in inits}) <= 1
+
+
+def optimise_many(hand: "HandModel", units: Sequence[tuple["ObjectAsset", InitialPoses]],
+                  cfg: OptimConfig | None = None) -> list[OptimResult]:
+    """Optimise the initial poses of several units (each ``(asset, init)``: one grasp type on one object) in one
+    batch and return one :class:`OptimResult` per unit. The units must share their configuration but for the
+    target part (:func:`can_batch`); each row sees only its own object (a stacked geometry). The same energy and
+    steps as :func:`optimise` on each unit alone; larger batches cost less per grasp (small ops are per-call
+    bound on a CPU, and a GPU wants large batches)."""
+    if not units:
+        return []
+    inits = [init for _, init in units]
+    if not can_batch(inits):
+        raise ValueError("optimise_many: the units differ in grasp type, designated regions or moving joints")
+    if len(units) == 1:
+        return [optimise(hand, units[0][0], inits[0], cfg)]
+    cfg = cfg or OptimConfig()
+    dt, dev = hand.dtype, hand.device
+    geoms = [object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev) for asset, _ in units]
+    sizes = [i.q.shape[0] for i in inits]
+    geom = ObjectGeometry.stack(geoms, [i.config.part for i in inits], sizes)
+    first = inits[0]
+    labels = [i.target_labels for i in inits]
+    init = InitialPoses(
+        wrist_pos=torch.cat([i.wrist_pos for i in inits]), wrist_rot=torch.cat([i.wrist_rot for i in inits]),
+        q=torch.cat([i.q for i in inits]), center=torch.cat([i.center for i in inits]),
+        force_dir=torch.cat([i.force_dir for i in inits]), target_points=torch.cat([i.target_points for i in inits]),
+        target_normals=torch.cat([i.target_normals for i in inits]), target_regions=first.target_regions,
+        active_joints=first.active_joints, collisions=torch.cat([i.collisions for i in inits]), config=first.config,
+        target_labels=torch.cat(labels) if all(x is not None for x in labels) else None)
+    res = optimise(hand, units[0][0], init, cfg, geom=geom)
+    out, start = [], 0
+    for unit_init, n in zip(inits, sizes):
+        sl = slice(start, start + n)
+        out.append(OptimResult(res.wrist_pos[sl].clone(), res.wrist_rot[sl].clone(), res.q[sl].clone(),
+                               {k: v[sl].clone() for k, v in res.energies.items()}, unit_init))
+        start += n
+    return out

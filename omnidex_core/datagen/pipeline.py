@@ -340,13 +340,9 @@ def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np
     """Configuration -> contacts -> initial poses -> optimisation, for the job's method. Returns (config, res)."""
     t = time.perf_counter()
     if cfg.method == "omnidex":
-        from .initial import sample_starts
-        from .optimize import OptimConfig, optimise
+        from .optimize import optimise
 
-        # f_config + AC-Sampler + Tax-DFCSampler, falling back to the object's other feasible parts
-        config, _, init = sample_starts(hand, asset, gtype, unit.size, rng, prefer=unit.part,
-                                        contacts=cfg.sampler.get("contacts"), initial=cfg.sampler.get("initial"))
-        timings["sample"] = time.perf_counter() - t
+        config, init = _sample(cfg, hand, asset, gtype, unit, rng, timings)
         t = time.perf_counter()
         res = optimise(hand, asset, init, optim_config(cfg.optim, hand))
     else:
@@ -382,26 +378,82 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, device: str
     ``device``: the torch device of sampling, optimisation, states and semantics (a resolved name, ``cpu`` or
     ``cuda``); the simulators always run on the CPU. Another device rounds differently, so a unit generated on it
     ends in other grasps than on the CPU (from the same plan)."""
+    return generate_units(dataset, cfg, [unit], device)[0]
+
+
+def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit], device: str = "cpu"
+                   ) -> list[UnitResult]:
+    """Generate (and validate) several work units in one worker, one :class:`UnitResult` per unit, in order.
+
+    With the omnidex method, the units of one grasp type (on different objects) are optimised in one batch
+    (``optimise_many``: the same grasps as one unit at a time, at a lower cost per grasp); each unit keeps its own
+    seed, sampling, states, semantics and validation. Units of other types, or whose configurations differ, are
+    optimised in separate batches."""
     import torch
 
+    from ..taxonomy import get_grasp_type
+
+    torch.set_num_threads(1)
+    hand = _hand_on(cfg.hand, device)
+    results: dict[str, UnitResult] = {}
+    ready: list[tuple[WorkUnit, Any, Any, Any, dict[str, float]]] = []  # unit, asset, config, init or res, timings
+    for unit in units:
+        seed = unit_seed(cfg.seed, unit.key)
+        rng = np.random.default_rng(seed)
+        torch.manual_seed(seed)
+        asset, gtype = _object(dataset, unit.object), get_grasp_type(unit.feix_id)
+        timings: dict[str, float] = {}
+        try:
+            if cfg.method == "omnidex":
+                config, init = _sample(cfg, hand, asset, gtype, unit, rng, timings)
+                ready.append((unit, asset, config, init, timings))
+            else:
+                config, res = _synthesise(cfg, hand, asset, gtype, unit, rng, timings)
+                results[unit.key] = _finish_unit(dataset, cfg, unit, hand, asset, config, res, timings)
+        except OmniDexError as exc:  # e.g. no initial pose passed the collision filter: record it, go on
+            results[unit.key] = UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None,
+                                           seconds=timings, error=f"{type(exc).__name__}: {exc}")
+    if ready:
+        from .optimize import _batch_key, optimise_many
+
+        buckets: dict[tuple, list[int]] = {}
+        for i, (_, _, _, init, _) in enumerate(ready):
+            buckets.setdefault(_batch_key(init), []).append(i)
+        for rows in buckets.values():
+            t = time.perf_counter()
+            optimised = optimise_many(hand, [(ready[i][1], ready[i][3]) for i in rows],
+                                      optim_config(cfg.optim, hand))
+            spent = time.perf_counter() - t
+            total = sum(ready[i][3].q.shape[0] for i in rows)
+            for i, res in zip(rows, optimised):
+                unit, asset, config, init, timings = ready[i]
+                timings["optimise"] = spent * init.q.shape[0] / total  # the batch's time, shared by grasps
+                results[unit.key] = _finish_unit(dataset, cfg, unit, hand, asset, config, res, timings)
+    return [results[u.key] for u in units]
+
+
+def _sample(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,
+            timings: dict[str, float]):
+    """f_config + AC-Sampler + Tax-DFCSampler (falling back to the object's other feasible parts) -> (config,
+    initial poses)."""
+    from .initial import sample_starts
+
+    t = time.perf_counter()
+    config, _, init = sample_starts(hand, asset, gtype, unit.size, rng, prefer=unit.part,
+                                    contacts=cfg.sampler.get("contacts"), initial=cfg.sampler.get("initial"))
+    timings["sample"] = time.perf_counter() - t
+    return config, init
+
+
+def _finish_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, hand, asset, config, res,
+                 timings: dict[str, float]) -> UnitResult:
+    """Optimised grasps of one unit -> states, realised semantics, records and (if the job says so) validation."""
+    from ..plugins import registry
     from ..taxonomy import get_grasp_type
     from .semantics import intent_realised, realised_semantics
     from .states import derive_states
 
-    torch.set_num_threads(1)
-    seed = unit_seed(cfg.seed, unit.key)
-    rng = np.random.default_rng(seed)
-    torch.manual_seed(seed)
-    from ..plugins import registry
-
-    hand, asset = _hand_on(cfg.hand, device), _object(dataset, unit.object)
     gtype = get_grasp_type(unit.feix_id)
-    timings: dict[str, float] = {}
-    try:
-        config, res = _synthesise(cfg, hand, asset, gtype, unit, rng, timings)
-    except OmniDexError as exc:  # e.g. no initial pose passed the collision filter: record it, go on
-        return UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None, seconds=timings,
-                          error=f"{type(exc).__name__}: {exc}")
     t = time.perf_counter()
     batch = derive_states(hand, asset, res, states_config(cfg.states, hand))
     sem = realised_semantics(hand, asset, batch)
@@ -472,14 +524,18 @@ class GenerateRun:
 def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor: Literal["local", "ray"] = "local",
                  workers: int = 1, ray_address: str | None = None,
                  progress: Callable[[int, int], None] | None = None, stack: dict[str, Any] | None = None,
-                 device: str = "cpu") -> GenerateRun:
+                 device: str = "cpu", group: int = 4) -> GenerateRun:
     """Run (or resume) a generation job into dataset ``path``; ``progress(units_done, units_total)``.
 
     ``device``: where the workers synthesise (``cpu`` or ``cuda``, e.g. ``StackConfig.torch_device()``); it is
-    not a job parameter, so a job may resume on another device (its new units then round as that device does)."""
+    not a job parameter, so a job may resume on another device (its new units then round as that device does).
+    ``group``: units of one grasp type (on different objects) that a worker optimises in one batch
+    (:func:`generate_units`; the same grasps as one at a time, fewer seconds per grasp); not a job parameter
+    either. A crash loses at most the units of the groups in flight."""
+    if group < 1:
+        raise ValueError(f"group must be >= 1, got {group}")
     from ..objects.source import find_object
     from ..objects.store import load_object, save_object
-    from ..sim.validate import validation_schema
     from .configuration import feasible_parts
     from ..taxonomy import get_grasp_type
 
@@ -533,31 +589,50 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         units = [replanned.get(u.key, u) for u in units]
     t_plan = time.perf_counter() - t_plan
     tasks: list[tuple[Callable, tuple]] = []
+    todo = [u for u in units if u.key not in done]
+    by_type: dict[int, list[WorkUnit]] = {}
+    for u in todo:  # the plan's order within a type: objects side by side, one group after another
+        by_type.setdefault(u.feix_id, []).append(u)
+    n_groups = {t: math.ceil(len(us) / group) for t, us in by_type.items()}
+    for t, us in by_type.items():  # even groups (15 units in groups of at most 4: 4 + 4 + 4 + 3)
+        k = n_groups[t]
+        for j in range(k):
+            tasks.append((generate_units, (str(store.root), cfg, us[j * len(us) // k:(j + 1) * len(us) // k],
+                                           device)))
+    n_units = len(todo)
     for u in units:
-        if u.key not in done:
-            tasks.append((generate_unit, (str(store.root), cfg, u, device)))
-        elif vtable and u.key not in vdone:
+        if u.key in done and vtable and u.key not in vdone:
             tasks.append((_validate_only, (str(store.root), cfg, u.key)))
-    run = GenerateRun(units_skipped_existing=len(units) - len(tasks), infeasible=skipped,
+            n_units += 1
+    run = GenerateRun(units_skipped_existing=len(units) - n_units, infeasible=skipped,
                       seconds={"plan": t_plan} if planned else {})
     t0 = time.perf_counter()
     if progress:
-        progress(0, len(tasks))
-    for _, result in run_tasks(tasks, executor, workers, ray_address):
-        if result.error is not None:
-            if not store.has_unit(FAILURES_TABLE, result.key):  # a crash may have come between the two writes
-                store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])
-            run.failed_units += 1
-        if result.grasps or result.error is not None:
-            store.write_unit(GRASPS_TABLE, result.key, result.grasps, schema=grasp_schema())
-            run.grasps += len(result.grasps)
-        if vtable and result.validation is not None:
-            store.write_unit(vtable, result.key, result.validation, schema=validation_schema(cfg.protocol))
-            run.validated += len(result.validation)
-        for k, v in result.seconds.items():
-            run.seconds[k] = run.seconds.get(k, 0.0) + v
-        run.units_done += 1
-        if progress:
-            progress(run.units_done, len(tasks))
+        progress(0, n_units)
+    for _, out in run_tasks(tasks, executor, workers, ray_address):
+        for result in (out if isinstance(out, list) else [out]):
+            _store_result(store, cfg, vtable, result, run)
+            if progress:
+                progress(run.units_done, n_units)
     run.elapsed_s = time.perf_counter() - t0 + t_plan  # the planning is part of the job's time
     return run
+
+
+def _store_result(store: DatasetStore, cfg: GenerateConfig, vtable: str | None, result: UnitResult,
+                  run: GenerateRun) -> None:
+    """Write one finished unit (grasps, validation, or its failure) and count it in ``run``."""
+    from ..sim.validate import validation_schema
+
+    if result.error is not None:
+        if not store.has_unit(FAILURES_TABLE, result.key):  # a crash may have come between the two writes
+            store.write_unit(FAILURES_TABLE, result.key, [{"unit": result.key, "error": result.error}])
+        run.failed_units += 1
+    if result.grasps or result.error is not None:
+        store.write_unit(GRASPS_TABLE, result.key, result.grasps, schema=grasp_schema())
+        run.grasps += len(result.grasps)
+    if vtable and result.validation is not None:
+        store.write_unit(vtable, result.key, result.validation, schema=validation_schema(cfg.protocol))
+        run.validated += len(result.validation)
+    for k, v in result.seconds.items():
+        run.seconds[k] = run.seconds.get(k, 0.0) + v
+    run.units_done += 1

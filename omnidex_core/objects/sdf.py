@@ -32,7 +32,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .asset import ObjectAsset
 
-__all__ = ["SDFQuery", "SDFGrid", "exact_signed_distance", "SDF_FORMAT_VERSION"]
+__all__ = ["SDFQuery", "SDFGrid", "StackedSDF", "exact_signed_distance", "SDF_FORMAT_VERSION"]
 
 SDF_FORMAT_VERSION = 1
 MAX_NODES = 8_000_000  # at most 32 MB of float32 per grid
@@ -208,31 +208,15 @@ class SDFGrid:
         import torch
 
         p = flat.to(self.values.device, torch.float32)
-        g = (p - self.origin) / self.voxel
-        gd = g.detach()
-        out = ((gd < 0) | (gd > self._upper)).any(-1)
-        g = torch.minimum(torch.clamp(g, min=0.0), self._upper - 1e-4)
-        i0 = torch.floor(g.detach()).long()
-        f = g - i0
-        base = (i0 * self._strides).sum(-1)
-        # the 8 corners in one index_select (not v[idx]: the same values in about half the time on the CPU),
-        # as (N, x, y, z) with 0 / 1 the lower / upper node along each axis
-        c = self.values.reshape(-1).index_select(0, (base[:, None] + self._corners).reshape(-1)).view(-1, 2, 2, 2)
-        fx, fy, fz = f[:, 0, None, None], f[:, 1, None], f[:, 2]
-        cx = torch.lerp(c[:, 0], c[:, 1], fx)  # (N, y, z): interpolated along x
-        cy = torch.lerp(cx[:, 0], cx[:, 1], fy)  # (N, z)
-        d = torch.lerp(cy[:, 0], cy[:, 1], fz)
-        if not gradient:
-            return d, None, out
-        with contextlib.nullcontext() if grad_differentiable else torch.no_grad():  # the trilinear field's gradient
-            dx = c[:, 1] - c[:, 0]
-            dxy = torch.lerp(dx[:, 0], dx[:, 1], fy)
-            gx = torch.lerp(dxy[:, 0], dxy[:, 1], fz)
-            dy = cx[:, 1] - cx[:, 0]
-            gy = torch.lerp(dy[:, 0], dy[:, 1], fz)
-            gz = cy[:, 1] - cy[:, 0]
-            grad = torch.stack([gx, gy, gz], -1) / self.voxel
-        return d, grad, out
+        return _interpolate(self.values.reshape(-1), self.origin, self.voxel, self._upper, self._strides,
+                            self._corners, p, grad_differentiable, gradient)
+
+    def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
+        """``(...,)`` distance from ``points`` ``(..., 3)`` to the box the grid covers (0 inside it)."""
+        import torch
+
+        b = torch.as_tensor(self.bounds, dtype=points.dtype, device=points.device)
+        return (torch.relu(b[0] - points) + torch.relu(points - b[1])).norm(dim=-1)
 
     def _fill_outside(self, flat, out, d, g, exact: bool):
         import torch
@@ -265,6 +249,138 @@ class SDFGrid:
         g_out = (delta / dist[:, None]).detach()
         return _scatter(d, out, dist), _scatter(g, out, g_out)
 
+
+class StackedSDF:
+    """The grids of several objects, queried per batch row: row ``b`` of every query ``(B, ..., 3)`` is a point set
+    in the frame of object ``rows[b]`` (``rows`` (B,) long indices into ``grids``). Same values as querying each
+    row's own :class:`SDFGrid` (the same interpolation, with each point's grid looked up), so grasps on several
+    objects can be optimised in one batch."""
+
+    def __init__(self, grids: "list[SDFGrid]", rows: "torch.Tensor"):
+        import torch
+
+        if not grids:
+            raise ValueError("StackedSDF needs at least one grid")
+        dev = grids[0].device
+        self.grids = [g.to(dev) for g in grids]
+        self.rows = torch.as_tensor(rows, dtype=torch.long, device=dev)
+        if len(self.rows) and (int(self.rows.min()) < 0 or int(self.rows.max()) >= len(grids)):
+            raise ValueError(f"StackedSDF: rows must index the {len(grids)} grids")
+        sizes = [g.values.numel() for g in self.grids]
+        offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        self.values = torch.cat([g.values.reshape(-1) for g in self.grids])
+        self._origin = torch.stack([g.origin for g in self.grids])  # (G, 3)
+        self._voxel = torch.tensor([[g.voxel] for g in self.grids], dtype=torch.float32, device=dev)  # (G, 1)
+        self._upper = torch.stack([g._upper for g in self.grids])  # (G, 3)
+        self._strides = torch.stack([g._strides for g in self.grids])  # (G, 3)
+        self._corners = torch.stack([g._corners + int(o) for g, o in zip(self.grids, offsets)])  # (G, 8)
+        self._box = torch.as_tensor(np.stack([g.bounds for g in self.grids]), device=dev)  # (G, 2, 3) float64
+
+    @property
+    def device(self):
+        return self.values.device
+
+    def _ids(self, shape: "torch.Size") -> "torch.Tensor":
+        """Grid index of every point of a query of shape ``(B, ..., 3)``, flattened."""
+        if len(shape) < 2 or shape[0] != len(self.rows):
+            raise ValueError(f"StackedSDF query: points must be (B={len(self.rows)}, ..., 3), got {tuple(shape)}")
+        lead = shape[:-1]
+        return self.rows.view(-1, *([1] * (len(lead) - 1))).expand(lead).reshape(-1)
+
+    def _interp(self, p: "torch.Tensor", ids: "torch.Tensor", grad_differentiable: bool, gradient: bool):
+        return _interpolate(self.values, self._origin[ids], self._voxel[ids], self._upper[ids], self._strides[ids],
+                            self._corners[ids], p, grad_differentiable, gradient)
+
+    def __call__(self, points: "torch.Tensor", exact_outside: bool = True, grad_differentiable: bool = False
+                 ) -> SDFQuery:
+        """As :meth:`SDFGrid.__call__`, each row in its own grid."""
+        return self._query(points, exact_outside, grad_differentiable, True)
+
+    def distance(self, points: "torch.Tensor", exact_outside: bool = True) -> "torch.Tensor":
+        """As :meth:`SDFGrid.distance`, each row in its own grid."""
+        return self._query(points, exact_outside, False, False).distance
+
+    def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
+        """``(B, ...)`` distance from each row's points to the box its grid covers (0 inside)."""
+        import torch
+
+        ids = self._ids(points.shape)
+        flat = points.reshape(-1, 3)
+        box = self._box.to(flat.dtype)[ids]
+        lo, hi = box[:, 0], box[:, 1]
+        return (torch.relu(lo - flat) + torch.relu(flat - hi)).norm(dim=-1).view(points.shape[:-1])
+
+    def _query(self, points, exact_outside: bool, grad_differentiable: bool, gradient: bool) -> SDFQuery:
+        import torch
+
+        pts = torch.as_tensor(points)
+        if pts.shape[-1] != 3:
+            raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
+        ids = self._ids(pts.shape)
+        batch = pts.shape[:-1]
+        p = pts.reshape(-1, 3).to(self.values.device, torch.float32)
+        d, g, out = self._interp(p, ids, grad_differentiable, gradient)
+        if out.any():
+            d, g = self._fill_outside(p, ids, out, d, g, exact_outside)
+        return SDFQuery(d.reshape(batch).to(pts.dtype), None if g is None else g.reshape(*batch, 3).to(pts.dtype))
+
+    def _fill_outside(self, p, ids, out, d, g, exact: bool):
+        import torch
+
+        if exact and all(grid.mesh is not None for grid in self.grids):  # each grid's exact fallback, per grid
+            for k, grid in enumerate(self.grids):
+                sel = out & (ids == k)
+                if sel.any():
+                    dk, gk = grid._fill_outside(p, sel, d, g, True)
+                    d, g = dk, gk
+            return d, g
+        po, io = p[out], ids[out]
+        lo = self._origin[io]
+        hi = (self._origin + self._upper * self._voxel)[io]
+        clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
+        dc, gc, _ = self._interp(clamped, io, False, g is not None)
+        delta = po - clamped
+        dist_box = delta.norm(dim=-1).clamp_min(1e-12)
+        d_out = dc.detach() + dist_box
+        if g is None:
+            return _scatter(d, out, d_out), None
+        g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
+        return _scatter(d, out, d_out), _scatter(g, out, g_out)
+
+
+def _interpolate(values: "torch.Tensor", origin, voxel, upper, strides, corners, p: "torch.Tensor",
+                 grad_differentiable: bool, gradient: bool):
+    """Trilinear interpolation in a flattened grid ``values``: ``origin`` (3,), ``voxel``, ``upper`` (3,) (the
+    last node index per axis), ``strides`` (3,) and ``corners`` (8,) (flat offsets of a cell's corners) describe
+    one grid, or come per point ((N, 3), (N, 1), (N, 3), (N, 3), (N, 8), flat offsets included in ``corners``)
+    for points in several. Returns distance (N,), gradient (N, 3) or None, and the (N,) outside-the-box mask."""
+    import torch
+
+    g = (p - origin) / voxel
+    gd = g.detach()
+    out = ((gd < 0) | (gd > upper)).any(-1)
+    g = torch.minimum(torch.clamp(g, min=0.0), upper - 1e-4)
+    i0 = torch.floor(g.detach()).long()
+    f = g - i0
+    base = (i0 * strides).sum(-1)
+    # the 8 corners in one index_select (not v[idx]: the same values in about half the time on the CPU),
+    # as (N, x, y, z) with 0 / 1 the lower / upper node along each axis
+    c = values.index_select(0, (base[:, None] + corners).reshape(-1)).view(-1, 2, 2, 2)
+    fx, fy, fz = f[:, 0, None, None], f[:, 1, None], f[:, 2]
+    cx = torch.lerp(c[:, 0], c[:, 1], fx)  # (N, y, z): interpolated along x
+    cy = torch.lerp(cx[:, 0], cx[:, 1], fy)  # (N, z)
+    d = torch.lerp(cy[:, 0], cy[:, 1], fz)
+    if not gradient:
+        return d, None, out
+    with contextlib.nullcontext() if grad_differentiable else torch.no_grad():  # the trilinear field's gradient
+        dx = c[:, 1] - c[:, 0]
+        dxy = torch.lerp(dx[:, 0], dx[:, 1], fy)
+        gx = torch.lerp(dxy[:, 0], dxy[:, 1], fz)
+        dy = cx[:, 1] - cx[:, 0]
+        gy = torch.lerp(dy[:, 0], dy[:, 1], fz)
+        gz = cy[:, 1] - cy[:, 0]
+        grad = torch.stack([gx, gy, gz], -1) / voxel
+    return d, grad, out
 
 def _scatter(base: "torch.Tensor", mask: "torch.Tensor", values: "torch.Tensor") -> "torch.Tensor":
     """``base`` with ``base[mask] = values``, out of place (keeps autograd through both)."""

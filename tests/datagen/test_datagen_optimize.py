@@ -13,7 +13,8 @@ from optim_scenes import capped_box_asset, pinch_init
 
 from omnidex_core.datagen.energies import (EnergyWeights, object_sdf, penetration_hand_into_object,
                                            penetration_object_into_hand, region_contacts, region_point_index)
-from omnidex_core.datagen.optimize import OptimConfig, grasp_energies, object_geometry, optimise
+from omnidex_core.datagen.optimize import (OptimConfig, can_batch, grasp_energies, object_geometry, optimise,
+                                          optimise_many)
 from omnidex_core.datagen.semantics import realised_semantics, state_from_qpos
 from omnidex_core.datagen.states import StatesConfig, derive_states, quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from omnidex_core.hands.rotation import rot6d_to_matrix
@@ -180,3 +181,32 @@ def test_vote_term_switches_on_at_vote_start(leap):
     assert torch.equal(off.q, never.q) and torch.equal(off.wrist_pos, never.wrist_pos)  # never switched on
     assert not torch.equal(off.wrist_pos, late.wrist_pos)  # on for the last 10 steps
     assert "vote" in never.energies  # the final energies still report the term
+
+
+def test_units_optimised_in_one_batch_end_where_each_alone_does(leap, box):
+    # pinches on a box targeting no part of it (no vote, no off-part term) next to pinches on a capped box
+    # targeting its cap (both on): each row sees only its own object, so the batch ends in the grasps each unit
+    # reaches alone, to the bit
+    capped = capped_box_asset(split_z=0.01)
+    a = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=2, noise=0.01, seed=1)
+    a = dataclasses.replace(a, config=dataclasses.replace(a.config, part="anywhere"))
+    b = pinch_init(leap, capped, [0, 0, 0.004], [-1, 0, 0], [0, 0, -1], batch=3, noise=0.003, seed=0)
+    b = dataclasses.replace(b, config=dataclasses.replace(b.config, part="cap"))
+    assert can_batch([a, b])
+    cfg = OptimConfig(steps=40, vote_start=0.0, weights=EnergyWeights(vote=1.0, off_part=100.0))
+    alone = [optimise(leap, box, a, cfg), optimise(leap, capped, b, cfg)]
+    together = optimise_many(leap, [(box, a), (capped, b)], cfg)
+    assert "vote" in alone[1].energies and "vote" not in alone[0].energies
+    assert torch.all(together[0].energies["vote"] == 0)  # the box's rows have no part to vote for
+    assert torch.all(together[1].energies["vote"] == alone[1].energies["vote"])
+    for x, y in zip(alone, together):
+        assert x.q.shape == y.q.shape
+        assert torch.equal(x.wrist_pos, y.wrist_pos) and torch.equal(x.q, y.q)
+        assert torch.equal(x.wrist_rot, y.wrist_rot)
+        for k in x.energies:
+            assert torch.equal(x.energies[k], y.energies[k]), k
+    other = pinch_init(leap, box, [0, 0, 0], [-1, 0, 0], [0, 0, -1], batch=2, seed=2,
+                       regions=("thumb.thumb_fingertip.pad", "middle.fingertip_2.pad"))
+    assert not can_batch([a, other])
+    with pytest.raises(ValueError, match="differ"):
+        optimise_many(leap, [(box, a), (box, other)], cfg)

@@ -239,6 +239,21 @@ def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
         assert np.allclose(a[g], q, atol=1e-6), g
 
 
+def test_units_of_a_type_optimised_together_are_the_grasps_of_one_at_a_time(tmp_path):
+    cfg = _cfg(objects=[OBJECT, "bottle_000"], sim=None)
+    grouped = run_generate(tmp_path / "grouped", cfg, group=4)
+    single = run_generate(tmp_path / "single", cfg, group=1)
+    assert grouped.units_done == single.units_done == 4 and grouped.grasps == single.grasps == 8
+    a = DatasetStore.open(tmp_path / "grouped").read(GRASPS_TABLE).to_pydict()
+    b = DatasetStore.open(tmp_path / "single").read(GRASPS_TABLE).to_pydict()
+    assert sorted(a["grasp_id"]) == sorted(b["grasp_id"])
+    for name in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos", "affordance_vote"):
+        qa = dict(zip(a["grasp_id"], a[name]))
+        assert all(qa[g] == q for g, q in zip(b["grasp_id"], b[name])), name
+    with pytest.raises(ValueError, match="group"):
+        run_generate(tmp_path / "bad", cfg, group=0)
+
+
 def test_ray_executor_matches_local(tmp_path):
     ray = pytest.importorskip("ray")
     cfg = _cfg(types=[12], sim=None)

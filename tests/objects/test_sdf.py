@@ -105,3 +105,28 @@ def test_cuda_matches_cpu(mug, mug_sdf):
     q_cpu = mug_sdf(p)
     q_gpu = mug_sdf.to("cuda")(p.cuda())
     assert torch.allclose(q_gpu.distance.cpu(), q_cpu.distance, atol=1e-5)
+
+
+def test_stacked_grids_answer_each_row_as_its_own_grid(mug, mug_sdf):
+    import trimesh
+
+    from omnidex_core.objects.sdf import StackedSDF
+
+    box = SDFGrid.build(trimesh.creation.box((0.05, 0.03, 0.02)), resolution=16, padding=0.01)
+    rows = torch.tensor([1, 0, 0, 1])
+    stacked = StackedSDF([mug_sdf, box], rows)
+    pts = torch.as_tensor(np.stack([_points(mug, 40, s)[:60] for s in range(4)]), dtype=torch.float32)
+    pts.requires_grad_(True)
+    for exact in (False, True):  # points outside a grid: the box bound, or each grid's exact fallback
+        q = stacked(pts, exact_outside=exact)
+        for r, g in enumerate(rows.tolist()):
+            own = (mug_sdf, box)[g](pts[r], exact_outside=exact)
+            assert torch.allclose(q.distance[r], own.distance, atol=1e-7, rtol=0)
+            assert torch.allclose(q.gradient[r], own.gradient, atol=1e-6, rtol=0)
+    grad, = torch.autograd.grad(stacked.distance(pts, exact_outside=False).sum(), pts)
+    own, = torch.autograd.grad(sum((mug_sdf, box)[g].distance(pts[r], exact_outside=False).sum()
+                                   for r, g in enumerate(rows.tolist())), pts)
+    assert torch.equal(grad, own)
+    assert torch.equal(stacked.box_distance(pts)[0], box.box_distance(pts[0]))
+    with pytest.raises(ValueError, match="B=4"):
+        stacked.distance(pts[:2])
