@@ -345,10 +345,9 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
             inside = box == 0
             d_all = box + 1.0
             if inside.any():
-                if inside.all():  # every sample in the grid box (also what a stacked grid needs: whole rows)
-                    d_all = sdf.distance(pts.detach(), exact_outside=False)
-                elif hasattr(sdf, "rows"):
-                    d_all = torch.where(inside, sdf.distance(pts.detach(), exact_outside=False), d_all)
+                if hasattr(sdf, "rows"):  # a StackedSDF: each sample in its row's grid
+                    grids = sdf.rows[:, None].expand(inside.shape)[inside]
+                    d_all[inside] = sdf.distance_at(pts.detach()[inside], grids, exact_outside=False)
                 else:
                     d_all[inside] = sdf.distance(pts.detach()[inside], exact_outside=False)
         idx = d_all.topk(k, dim=-1, largest=False).indices

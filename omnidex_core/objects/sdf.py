@@ -300,6 +300,20 @@ class StackedSDF:
         """As :meth:`SDFGrid.distance`, each row in its own grid."""
         return self._query(points, exact_outside, False, False).distance
 
+    def distance_at(self, points: "torch.Tensor", grids: "torch.Tensor", exact_outside: bool = True
+                    ) -> "torch.Tensor":
+        """``(N,)`` signed distance of points ``(N, 3)`` each in the grid ``grids`` (N,) names (a subset of a
+        batch's points, e.g. those inside their grid's box); differentiable w.r.t. ``points``."""
+        import torch
+
+        p = torch.as_tensor(points)
+        flat = p.reshape(-1, 3).to(self.values.device, torch.float32)
+        ids = torch.as_tensor(grids, dtype=torch.long, device=self.values.device).reshape(-1)
+        d, _, out = self._interp(flat, ids, False, False)
+        if out.any():
+            d, _ = self._fill_outside(flat, ids, out, d, None, exact_outside)
+        return d.to(p.dtype)
+
     def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
         """``(B, ...)`` distance from each row's points to the box its grid covers (0 inside)."""
         import torch
