@@ -236,13 +236,7 @@ class SDFGrid:
             hi = self.origin + self._upper * self.voxel
             clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
             dc, gc, _ = self._trilinear(clamped, gradient=g is not None)
-            delta = po - clamped
-            dist_box = delta.norm(dim=-1).clamp_min(1e-12)
-            d_out = dc.detach() + dist_box
-            if g is None:
-                return _scatter(d, out, d_out), None
-            g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
-            return _scatter(d, out, d_out), _scatter(g, out, g_out)
+            return _box_bound(d, g, out, po, clamped, dc, gc)
         dist = delta.norm(dim=-1).clamp_min(1e-12)
         if g is None:
             return _scatter(d, out, dist), None
@@ -353,13 +347,7 @@ class StackedSDF:
         hi = (self._origin + self._upper * self._voxel)[io]
         clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
         dc, gc, _ = self._interp(clamped, io, False, g is not None)
-        delta = po - clamped
-        dist_box = delta.norm(dim=-1).clamp_min(1e-12)
-        d_out = dc.detach() + dist_box
-        if g is None:
-            return _scatter(d, out, d_out), None
-        g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
-        return _scatter(d, out, d_out), _scatter(g, out, g_out)
+        return _box_bound(d, g, out, po, clamped, dc, gc)
 
 
 def _interpolate(values: "torch.Tensor", origin, voxel, upper, strides, corners, p: "torch.Tensor",
@@ -395,6 +383,20 @@ def _interpolate(values: "torch.Tensor", origin, voxel, upper, strides, corners,
         gz = cy[:, 1] - cy[:, 0]
         grad = torch.stack([gx, gy, gz], -1) / voxel
     return d, grad, out
+
+def _box_bound(d, g, out, po, clamped, dc, gc):
+    """``d`` / ``g`` with the points ``out`` (at ``po``, outside the grid box) set to the cheap bound: the grid's
+    value ``dc`` at the clamped point plus the distance to the box; gradient towards the box plus ``gc``."""
+    import torch
+
+    delta = po - clamped
+    dist_box = delta.norm(dim=-1).clamp_min(1e-12)
+    d_out = dc.detach() + dist_box
+    if g is None:
+        return _scatter(d, out, d_out), None
+    g_out = torch.nn.functional.normalize(delta.detach() / dist_box[:, None] + gc, dim=-1)
+    return _scatter(d, out, d_out), _scatter(g, out, g_out)
+
 
 def _scatter(base: "torch.Tensor", mask: "torch.Tensor", values: "torch.Tensor") -> "torch.Tensor":
     """``base`` with ``base[mask] = values``, out of place (keeps autograd through both)."""
