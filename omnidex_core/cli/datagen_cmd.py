@@ -226,7 +226,7 @@ def attach(app: typer.Typer) -> None:
         ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Ray cluster (default: local Ray)."),
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
         group: int = typer.Option(4, "--group", min=1, help="Units of one grasp type (on different objects) a "
-                                  "worker optimises in one batch: the same grasps, fewer seconds per grasp."),
+                                  "worker optimises in one batch: the same grasps up to rounding, less time each."),
         seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
                                             "method's: 300 ours, 6000 DexGraspNet)."),

@@ -441,12 +441,12 @@ def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: T
 
     points (B, N, 3) object samples near the hand, labels (B, N) their part index (of ``n_parts``), ``part`` the
     target part's index (or (B,) per row, -1 = no vote on that row). Each sample counts sigmoid((delta - d) /
-    tau) for its signed distance d to the hand (soft version of the vote's indicator); the term is relu(max count over the other parts - count on the
-    target part + margin): 0 once the target part leads by ``margin`` samples, and while it does not, its gradient
-    moves the hand off the other parts and onto the target part. ``designated`` (L,) bool: links that the term
-    does not push off the other parts (their distance to those samples is held fixed, so the designated fingers
-    stay where their targets put them and the rest of the hand moves); they are still pulled onto the target
-    part."""
+    tau) for its signed distance d to the hand (soft version of the vote's indicator); the term is relu(max count
+    over the other parts - count on the target part + margin): 0 once the target part leads by ``margin``
+    samples, and while it does not, its gradient moves the hand off the other parts and onto the target part.
+    ``designated`` (L,) bool: links that the term does not push off the other parts (their distance to those
+    samples is held fixed, so the designated fingers stay where their targets put them and the rest of the hand
+    moves); they are still pulled onto the target part."""
     if designated is None or not bool(designated.any()):
         d = hand.signed_distance(state, points)
     else:

@@ -43,8 +43,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
     from ..objects.sdf import SDFGrid
 
-__all__ = ["OptimConfig", "optimise", "optimise_many", "can_batch", "grasp_energies", "touch_candidates",
-           "ObjectGeometry", "object_geometry", "nearest_object_points"]
+__all__ = ["OptimConfig", "optimise", "optimise_many", "can_batch", "batch_key", "grasp_energies",
+           "touch_candidates", "ObjectGeometry", "object_geometry", "nearest_object_points"]
 
 _PEN_TERMS = ("pen", "pen_obj")
 
@@ -510,7 +510,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     return OptimResult(pos.detach().clone(), R.detach().clone(), q.detach().clone(), terms, init)
 
 
-def _batch_key(init: InitialPoses) -> tuple:
+def batch_key(init: InitialPoses) -> tuple:
     """What grasps must share to be optimised in one batch: everything of the configuration but the target part
     (the type, its designated regions, the joints that move)."""
     c = init.config
@@ -520,7 +520,7 @@ def _batch_key(init: InitialPoses) -> tuple:
 
 def can_batch(inits: Sequence[InitialPoses]) -> bool:
     """Whether :func:`optimise_many` can optimise these units together (same type, regions and moving joints)."""
-    return len({_batch_key(i) for i in inits}) <= 1
+    return len({batch_key(i) for i in inits}) <= 1
 
 
 def optimise_many(hand: "HandModel", units: Sequence[tuple["ObjectAsset", InitialPoses]],
@@ -539,7 +539,10 @@ def optimise_many(hand: "HandModel", units: Sequence[tuple["ObjectAsset", Initia
         return [optimise(hand, units[0][0], inits[0], cfg)]
     cfg = cfg or OptimConfig()
     dt, dev = hand.dtype, hand.device
-    geoms = [object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev) for asset, _ in units]
+    geoms = [object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev)
+             for asset, _ in units]
+    if len({g.n_points for g in geoms}) != 1:  # an object with fewer surface samples: one unit at a time
+        return [optimise(hand, asset, init, cfg, geom=g) for (asset, init), g in zip(units, geoms)]
     sizes = [i.q.shape[0] for i in inits]
     geom = ObjectGeometry.stack(geoms, [i.config.part for i in inits], sizes)
     first = inits[0]

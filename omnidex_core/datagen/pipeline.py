@@ -386,7 +386,8 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
     """Generate (and validate) several work units in one worker, one :class:`UnitResult` per unit, in order.
 
     With the omnidex method, the units of one grasp type (on different objects) are optimised in one batch
-    (``optimise_many``: the same grasps as one unit at a time, at a lower cost per grasp); each unit keeps its own
+    (``optimise_many``: the grasps of one unit at a time, to the bit on LEAP, at a lower cost per grasp; a hand
+    with mesh collision shapes can round a few grasps differently); each unit keeps its own
     seed, sampling, states, semantics and validation. Units of other types, or whose configurations differ, are
     optimised in separate batches."""
     import torch
@@ -414,11 +415,11 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
             results[unit.key] = UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None,
                                            seconds=timings, error=f"{type(exc).__name__}: {exc}")
     if ready:
-        from .optimize import _batch_key, optimise_many
+        from .optimize import batch_key, optimise_many
 
         buckets: dict[tuple, list[int]] = {}
         for i, (_, _, _, init, _) in enumerate(ready):
-            buckets.setdefault(_batch_key(init), []).append(i)
+            buckets.setdefault(batch_key(init), []).append(i)
         for rows in buckets.values():
             t = time.perf_counter()
             optimised = optimise_many(hand, [(ready[i][1], ready[i][3]) for i in rows],
@@ -530,7 +531,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     ``device``: where the workers synthesise (``cpu`` or ``cuda``, e.g. ``StackConfig.torch_device()``); it is
     not a job parameter, so a job may resume on another device (its new units then round as that device does).
     ``group``: units of one grasp type (on different objects) that a worker optimises in one batch
-    (:func:`generate_units`; the same grasps as one at a time, fewer seconds per grasp); not a job parameter
+    (:func:`generate_units`; the grasps of one at a time, up to rounding, fewer seconds per grasp); not a job parameter
     either. A crash loses at most the units of the groups in flight."""
     if group < 1:
         raise ValueError(f"group must be >= 1, got {group}")
