@@ -45,7 +45,7 @@ def main() -> None:
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--group", type=int, default=4, help="units of one type optimised in one batch (1: one at a "
-                    "time, as before session 19; the same grasps)")
+                    "time, as before session 19; the same grasps up to rounding)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=None)
     ap.add_argument("--weights", default="", help="energy weights over the defaults, e.g. 'vote=1,resist=10' "

@@ -264,11 +264,9 @@ def edge_contact(state: "HandState", creases: Tensor, radius: float, candidates:
     if not creases.shape[-2] or not idx.shape[1]:
         return state.q.new_zeros(state.q.shape[0])
     p = state.surface_points.gather(1, idx[..., None].expand(-1, -1, 3))  # (B, L', 3)
-    ec = candidates["edge_creases"]
-    if creases.dim() == 3:  # per row (B, E, 3)
-        e = creases[torch.arange(len(ec), device=ec.device)[:, None, None], ec]
-    else:
-        e = creases[ec]  # (B, L', k, 3)
+    ec = candidates["edge_creases"]  # (B, L', k) indices into each row's creases: shared (E, 3) or (B, E, 3)
+    cr = creases if creases.dim() == 3 else creases[None].expand(len(ec), -1, -1)
+    e = cr[torch.arange(len(ec), device=ec.device)[:, None, None], ec]  # (B, L', k, 3)
     d = (p[:, :, None] - e).norm(dim=-1).amin(-1)
     return (torch.relu(radius - d) * (candidates["edge_gap"] < reach).to(d.dtype)).sum(-1)
 
@@ -345,11 +343,7 @@ def penetration_hand_into_object(state: "HandState", sdf: "SDFGrid", *, reduce: 
             inside = box == 0
             d_all = box + 1.0
             if inside.any():
-                if hasattr(sdf, "rows"):  # a StackedSDF: each sample in its row's grid
-                    grids = sdf.rows[:, None].expand(inside.shape)[inside]
-                    d_all[inside] = sdf.distance_at(pts.detach()[inside], grids, exact_outside=False)
-                else:
-                    d_all[inside] = sdf.distance(pts.detach()[inside], exact_outside=False)
+                d_all[inside] = sdf.distance_where(pts.detach(), inside, exact_outside=False)
         idx = d_all.topk(k, dim=-1, largest=False).indices
         pts = pts.gather(1, idx[..., None].expand(-1, -1, 3))
     depth = torch.relu(margin - sdf.distance(pts, exact_outside=False))
@@ -447,23 +441,20 @@ def vote_margin(state: "HandState", hand: "HandModel", points: Tensor, labels: T
     ``designated`` (L,) bool: links that the term does not push off the other parts (their distance to those
     samples is held fixed, so the designated fingers stay where their targets put them and the rest of the hand
     moves); they are still pulled onto the target part."""
+    if not isinstance(part, Tensor):
+        part = torch.full((points.shape[0],), part, dtype=torch.long, device=points.device)
     if designated is None or not bool(designated.any()):
         d = hand.signed_distance(state, points)
     else:
         d_des = hand.signed_distance(state, points, links=_link_names(hand, designated))
         d_und = hand.signed_distance(state, points, links=_link_names(hand, ~designated))
-        on_part = labels == (part[:, None] if isinstance(part, Tensor) else part)
-        d = torch.minimum(d_und, torch.where(on_part, d_des, d_des.detach()))
+        d = torch.minimum(d_und, torch.where(labels == part[:, None], d_des, d_des.detach()))
     w = torch.sigmoid((delta - d) / tau)
     counts = w.new_zeros(w.shape[0], n_parts).scatter_add(1, labels, w)
-    if isinstance(part, Tensor):  # per row; -1: no vote on that row
-        p = part.clamp_min(0)
-        on = counts.gather(1, p[:, None])[:, 0]
-        off = counts.masked_fill(torch.arange(n_parts, device=w.device) == p[:, None], float("-inf")).amax(-1)
-        return torch.relu(off - on + margin) * (part >= 0).to(w.dtype)
-    on = counts[:, part]
-    off = counts.masked_fill(torch.arange(n_parts, device=w.device) == part, float("-inf")).amax(-1)
-    return torch.relu(off - on + margin)
+    p = part.clamp_min(0)  # -1: no vote on that row (the term is 0 there)
+    on = counts.gather(1, p[:, None])[:, 0]
+    off = counts.masked_fill(torch.arange(n_parts, device=w.device) == p[:, None], float("-inf")).amax(-1)
+    return torch.relu(off - on + margin) * (part >= 0).to(w.dtype)
 
 
 def vote_held_links(hand: "HandModel", designated: Tensor | None, weights: EnergyWeights) -> Tensor | None:

@@ -252,15 +252,13 @@ def grasp_energies(hand: "HandModel", geom: ObjectGeometry, wrist_pos: torch.Ten
         terms["pen_obj"] = (penetration_object_into_hand(st, hand, object_points, margin=w.margin)
                             if object_points is not None
                             else penetration_object_into_hand(st, hand, local_points if local_points is not None
-                                                              else geom.row_points(B) if geom.stacked
-                                                              else geom.points, k=pen_obj_k, margin=w.margin))
+                                                              else geom.row_points(B), k=pen_obj_k, margin=w.margin))
     if w.off_part and geom.n_points:
         off = local_off
         pts = local_points
         if off is None:
-            off = _off_mask(geom, init)  # None: no target part (or no part labels)
+            off = _off_mask(geom, init, B)  # None: no target part (or no part labels)
             pts = geom.row_points(B)
-            off = None if off is None else off if geom.stacked else off[None].expand(B, -1)
         if off is not None and bool(off.any()):
             if designated is None:
                 designated = designated_links(hand, init.target_regions)
@@ -344,9 +342,9 @@ def _vote_part(geom: ObjectGeometry, init: InitialPoses) -> int | torch.Tensor |
     return geom.part_names.index(init.config.part)
 
 
-def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
-    """(N,) bool: geom samples on parts other than the configuration's target part (None: not applicable); for a
-    stacked geometry (B, N) (all False on rows without a target part)."""
+def _off_mask(geom: ObjectGeometry, init: InitialPoses, batch: int) -> torch.Tensor | None:
+    """(B, N) bool: each row's samples on parts other than its target part (None: not applicable; a stacked
+    geometry's rows without a target part are all False)."""
     if geom.stacked:
         tp = geom.target_part
         if tp is None or geom.labels is None:
@@ -354,16 +352,12 @@ def _off_mask(geom: ObjectGeometry, init: InitialPoses) -> torch.Tensor | None:
         return (geom.labels != tp[:, None]) & (tp[:, None] >= 0)
     if geom.labels is None or init.config.part not in geom.part_names:
         return None
-    return geom.labels != geom.part_names.index(init.config.part)
+    return (geom.labels != geom.part_names.index(init.config.part))[None].expand(batch, -1)
 
 
-def _take(x: torch.Tensor, idx: torch.Tensor, stacked: bool) -> torch.Tensor:
-    """Samples ``x`` ((N, ...) shared, or (B, N, ...) per row when ``stacked``) at per-row indices ``idx`` (B, k)."""
-    if not stacked:
-        return x[idx]
-    if x.dim() == 2:
-        return x.gather(1, idx)
-    return x.gather(1, idx[..., None].expand(-1, -1, *x.shape[2:]))
+def _take(x: torch.Tensor, idx: torch.Tensor) -> torch.Tensor:
+    """Per-row samples ``x`` (B, N) or (B, N, 3) at per-row indices ``idx`` (B, k)."""
+    return x.gather(1, idx if x.dim() == 2 else idx[..., None].expand(-1, -1, x.shape[2]))
 
 
 @torch.no_grad()
@@ -381,6 +375,11 @@ def nearest_object_points(hand: "HandModel", points: torch.Tensor, wrist_pos: to
     d = torch.cat([hand.signed_distance(st, pts[:, i:i + chunk]) for i in range(0, pts.shape[1], chunk)], 1)
     idx = d.topk(k, dim=-1, largest=False).indices
     return pts.gather(1, idx[..., None].expand(-1, -1, 3))
+
+
+def _geometry(hand: "HandModel", asset: "ObjectAsset", cfg: OptimConfig) -> ObjectGeometry:
+    """The geometry the optimiser measures ``asset`` with, under ``cfg``, in the hand's dtype and device."""
+    return object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, hand.dtype, hand.device)
 
 
 def _total(terms: dict[str, torch.Tensor], weights: EnergyWeights, pen_scale: float = 1.0) -> torch.Tensor:
@@ -403,7 +402,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     ``geom`` (SDF + surface samples) may be passed in to share it across calls on the same object."""
     cfg = (cfg or OptimConfig()).for_opposition(str(init.config.opposition))
     dt, dev = hand.dtype, hand.device
-    geom = geom or object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev)
+    geom = geom or _geometry(hand, asset, cfg)
     B = init.q.shape[0]
     active = init.active_joints.to(dev).bool()
     q0 = init.q.to(dev, dt).detach()
@@ -428,11 +427,10 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
 
     use_pen_obj = bool(cfg.weights.pen_obj) and geom.n_points > 0
     use_local = use_pen_obj and cfg.pen_obj_local is not None and cfg.pen_obj_local < geom.n_points
-    stacked = geom.stacked
-    all_points = geom.row_points(B)
+    all_points = geom.row_points(B)  # (B, N, 3): every row's own object
     near = local = local_off = None
     warm: dict = {}
-    off_all = _off_mask(geom, init)
+    off_all = _off_mask(geom, init, B)
     designated = designated_links(hand, init.target_regions)
     use_vote = bool(cfg.weights.vote) and _vote_part(geom, init) is not None and geom.n_points > 0
     vote_from = int(math.ceil(cfg.vote_start * cfg.steps))
@@ -440,8 +438,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
     phases = {(v, sp): cfg.weights.model_copy(update={**({} if v else {"vote": 0.0}),
                                                      **({} if sp else {"spen_surface": 0.0})})
               for v in (False, True) for sp in (False, True)}
-    vote_all = ((geom.points[..., :cfg.vote_points, :], geom.labels[..., :cfg.vote_points]) if use_vote
-                else None)
+    vote_all = _vote_samples(geom, cfg.vote_points, B) if use_vote else None
     vote = None
     use_touch = _finger_term_on(cfg.weights, init) or bool(cfg.weights.spen_surface)  # candidates: every few steps
     cand: dict[str, torch.Tensor] | None = None
@@ -460,15 +457,13 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         sd = st.detached()
         if use_local and step % cfg.pen_obj_local_refresh == 0:
             idx = nearest_by_spheres(sd, all_points, cfg.pen_obj_local)
-            local, local_off = _take(geom.points, idx, stacked), (_take(off_all, idx, stacked)
-                                                                  if off_all is not None else None)
+            local, local_off = _take(all_points, idx), (_take(off_all, idx) if off_all is not None else None)
         voting = use_vote and step >= vote_from
         if voting and (vote is None or step % cfg.pen_obj_local_refresh == 0):
-            idx = nearest_by_spheres(sd, vote_all[0] if stacked else vote_all[0][None].expand(B, -1, -1),
-                                     cfg.vote_local)
-            vote = (_take(vote_all[0], idx, stacked), _take(vote_all[1], idx, stacked))
+            idx = nearest_by_spheres(sd, vote_all[0], cfg.vote_local)
+            vote = (_take(vote_all[0], idx), _take(vote_all[1], idx))
         if use_pen_obj and step % cfg.pen_obj_rank_every == 0:
-            near = nearest_object_points(hand, local if local is not None else geom.points, pos.detach(),
+            near = nearest_object_points(hand, local if local is not None else all_points, pos.detach(),
                                          rot.detach(), sd.q, cfg.pen_obj_k or geom.n_points, state=sd)
         weights = phases[(voting or not use_vote, step >= spen_from)]
         # the exactly measured candidates are re-chosen every few steps (step 0 included) and when the set they
@@ -503,7 +498,7 @@ def optimise(hand: "HandModel", asset: "ObjectAsset", init: InitialPoses, cfg: O
         st = hand.forward(pos, R, q, with_surface=True)
         terms["pen_depth"] = penetration_hand_into_object(st, geom.sdf, reduce="max")
         if geom.n_points:
-            near = nearest_object_points(hand, geom.points, pos, R, q, 16)
+            near = nearest_object_points(hand, all_points, pos, R, q, 16)
             terms["pen_obj_depth"] = penetration_object_into_hand(st, hand, near, reduce="max")
         else:
             terms["pen_obj_depth"] = torch.zeros(B, dtype=dt, device=dev)
@@ -538,27 +533,14 @@ def optimise_many(hand: "HandModel", units: Sequence[tuple["ObjectAsset", Initia
     if len(units) == 1:
         return [optimise(hand, units[0][0], inits[0], cfg)]
     cfg = cfg or OptimConfig()
-    dt, dev = hand.dtype, hand.device
-    geoms = [object_geometry(asset, cfg.n_object_points, cfg.seed, cfg.sdf_resolution, dt, dev)
-             for asset, _ in units]
+    geoms = [_geometry(hand, asset, cfg) for asset, _ in units]
     if len({g.n_points for g in geoms}) != 1:  # an object with fewer surface samples: one unit at a time
         return [optimise(hand, asset, init, cfg, geom=g) for (asset, init), g in zip(units, geoms)]
     sizes = [i.q.shape[0] for i in inits]
     geom = ObjectGeometry.stack(geoms, [i.config.part for i in inits], sizes)
-    first = inits[0]
-    labels = [i.target_labels for i in inits]
-    init = InitialPoses(
-        wrist_pos=torch.cat([i.wrist_pos for i in inits]), wrist_rot=torch.cat([i.wrist_rot for i in inits]),
-        q=torch.cat([i.q for i in inits]), center=torch.cat([i.center for i in inits]),
-        force_dir=torch.cat([i.force_dir for i in inits]), target_points=torch.cat([i.target_points for i in inits]),
-        target_normals=torch.cat([i.target_normals for i in inits]), target_regions=first.target_regions,
-        active_joints=first.active_joints, collisions=torch.cat([i.collisions for i in inits]), config=first.config,
-        target_labels=torch.cat(labels) if all(x is not None for x in labels) else None)
-    res = optimise(hand, units[0][0], init, cfg, geom=geom)
+    res = optimise(hand, units[0][0], InitialPoses.concat(inits), cfg, geom=geom)
     out, start = [], 0
     for unit_init, n in zip(inits, sizes):
-        sl = slice(start, start + n)
-        out.append(OptimResult(res.wrist_pos[sl].clone(), res.wrist_rot[sl].clone(), res.q[sl].clone(),
-                               {k: v[sl].clone() for k, v in res.energies.items()}, unit_init))
+        out.append(res.rows(slice(start, start + n), unit_init))
         start += n
     return out

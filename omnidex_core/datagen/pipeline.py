@@ -335,24 +335,17 @@ def states_config(settings: dict[str, Any], hand) -> "StatesConfig":
     return StatesConfig(**{**hinted, **settings, key: by_opp})
 
 
-def _synthesise(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,
-                timings: dict[str, float]):
-    """Configuration -> contacts -> initial poses -> optimisation, for the job's method. Returns (config, res)."""
+def _synthesise_baseline(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.random.Generator,
+                         timings: dict[str, float]):
+    """A DexGraspNet-style method's unit: configuration -> its sampler and optimiser. Returns (config, res)."""
+    from .baseline import run_baseline
+    from .configuration import f_config
+
     t = time.perf_counter()
-    if cfg.method == "omnidex":
-        from .optimize import optimise
-
-        config, init = _sample(cfg, hand, asset, gtype, unit, rng, timings)
-        t = time.perf_counter()
-        res = optimise(hand, asset, init, optim_config(cfg.optim, hand))
-    else:
-        from .baseline import run_baseline
-        from .configuration import f_config
-
-        config = f_config(gtype, hand, asset, rng)
-        timings["sample"] = time.perf_counter() - t
-        t = time.perf_counter()
-        res = run_baseline(hand, asset, config, cfg.method, unit.size, rng, **cfg.optim)
+    config = f_config(gtype, hand, asset, rng)
+    timings["sample"] = time.perf_counter() - t
+    t = time.perf_counter()
+    res = run_baseline(hand, asset, config, cfg.method, unit.size, rng, **cfg.optim)
     timings["optimise"] = time.perf_counter() - t
     return config, res
 
@@ -397,7 +390,7 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
     torch.set_num_threads(1)
     hand = _hand_on(cfg.hand, device)
     results: dict[str, UnitResult] = {}
-    ready: list[tuple[WorkUnit, Any, Any, Any, dict[str, float]]] = []  # unit, asset, config, init or res, timings
+    ready: list[tuple] = []  # omnidex units sampled, to optimise: (unit, asset, gtype, config, init, timings)
     for unit in units:
         seed = unit_seed(cfg.seed, unit.key)
         rng = np.random.default_rng(seed)
@@ -407,10 +400,10 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
         try:
             if cfg.method == "omnidex":
                 config, init = _sample(cfg, hand, asset, gtype, unit, rng, timings)
-                ready.append((unit, asset, config, init, timings))
+                ready.append((unit, asset, gtype, config, init, timings))
             else:
-                config, res = _synthesise(cfg, hand, asset, gtype, unit, rng, timings)
-                results[unit.key] = _finish_unit(dataset, cfg, unit, hand, asset, config, res, timings)
+                config, res = _synthesise_baseline(cfg, hand, asset, gtype, unit, rng, timings)
+                results[unit.key] = _finish_unit(cfg, unit, hand, asset, gtype, config, res, timings)
         except OmniDexError as exc:  # e.g. no initial pose passed the collision filter: record it, go on
             results[unit.key] = UnitResult(key=unit.key, grasps=[], validation=[] if cfg.sim else None,
                                            seconds=timings, error=f"{type(exc).__name__}: {exc}")
@@ -418,18 +411,18 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
         from .optimize import batch_key, optimise_many
 
         buckets: dict[tuple, list[int]] = {}
-        for i, (_, _, _, init, _) in enumerate(ready):
+        for i, (*_, init, _) in enumerate(ready):
             buckets.setdefault(batch_key(init), []).append(i)
         for rows in buckets.values():
             t = time.perf_counter()
-            optimised = optimise_many(hand, [(ready[i][1], ready[i][3]) for i in rows],
+            optimised = optimise_many(hand, [(ready[i][1], ready[i][4]) for i in rows],
                                       optim_config(cfg.optim, hand))
             spent = time.perf_counter() - t
-            total = sum(ready[i][3].q.shape[0] for i in rows)
+            total = sum(ready[i][4].q.shape[0] for i in rows)
             for i, res in zip(rows, optimised):
-                unit, asset, config, init, timings = ready[i]
+                unit, asset, gtype, config, init, timings = ready[i]
                 timings["optimise"] = spent * init.q.shape[0] / total  # the batch's time, shared by grasps
-                results[unit.key] = _finish_unit(dataset, cfg, unit, hand, asset, config, res, timings)
+                results[unit.key] = _finish_unit(cfg, unit, hand, asset, gtype, config, res, timings)
     return [results[u.key] for u in units]
 
 
@@ -446,15 +439,13 @@ def _sample(cfg: GenerateConfig, hand, asset, gtype, unit: WorkUnit, rng: np.ran
     return config, init
 
 
-def _finish_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, hand, asset, config, res,
+def _finish_unit(cfg: GenerateConfig, unit: WorkUnit, hand, asset, gtype, config, res,
                  timings: dict[str, float]) -> UnitResult:
     """Optimised grasps of one unit -> states, realised semantics, records and (if the job says so) validation."""
     from ..plugins import registry
-    from ..taxonomy import get_grasp_type
     from .semantics import intent_realised, realised_semantics
     from .states import derive_states
 
-    gtype = get_grasp_type(unit.feix_id)
     t = time.perf_counter()
     batch = derive_states(hand, asset, res, states_config(cfg.states, hand))
     sem = realised_semantics(hand, asset, batch)
@@ -594,9 +585,8 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
     by_type: dict[int, list[WorkUnit]] = {}
     for u in todo:  # the plan's order within a type: objects side by side, one group after another
         by_type.setdefault(u.feix_id, []).append(u)
-    n_groups = {t: math.ceil(len(us) / group) for t, us in by_type.items()}
-    for t, us in by_type.items():  # even groups (15 units in groups of at most 4: 4 + 4 + 4 + 3)
-        k = n_groups[t]
+    for us in by_type.values():  # even groups (15 units in groups of at most 4: 4 + 4 + 4 + 3)
+        k = math.ceil(len(us) / group)
         for j in range(k):
             tasks.append((generate_units, (str(store.root), cfg, us[j * len(us) // k:(j + 1) * len(us) // k],
                                            device)))

@@ -18,7 +18,7 @@ name, finger, link, kind in pad|tip|side|palm, start/stop into ``HandState.conta
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import torch
@@ -68,6 +68,10 @@ class PrimaryContacts:
     stats: dict[str, float] = field(default_factory=dict)  # sampler bookkeeping (candidates, acceptance, ...)
 
 
+# InitialPoses fields that are one per unit rather than one per row (InitialPoses.concat)
+_SHARED = ("target_regions", "active_joints", "config", "stats")
+
+
 @dataclass
 class InitialPoses:
     """B initial hand poses (Tax-DFCSampler output) with the contact targets the optimiser pulls towards."""
@@ -88,6 +92,18 @@ class InitialPoses:
     # ray missed and the SDF projected it): where the designated regions land as placed (datagen.planning)
     target_labels: torch.Tensor | None = None
 
+    @classmethod
+    def concat(cls, inits: "list[InitialPoses]") -> "InitialPoses":
+        """One batch of several units' poses, rows in order; the units must share the configuration's regions and
+        moving joints (the first unit's ``target_regions``, ``active_joints`` and ``config`` are kept, ``stats``
+        dropped)."""
+        first = inits[0]
+        per_row = {f.name: torch.cat([getattr(i, f.name) for i in inits]) for f in fields(cls)
+                   if f.name not in _SHARED and f.name != "target_labels"}
+        labels = [i.target_labels for i in inits]
+        return cls(**per_row, **{n: getattr(first, n) for n in _SHARED if n != "stats"},
+                   target_labels=torch.cat(labels) if all(x is not None for x in labels) else None)
+
 
 @dataclass
 class OptimResult:
@@ -101,6 +117,12 @@ class OptimResult:
     # (B, K) long, indices into HandState.contact_points of each sample's final contacts when they are not given
     # by init.target_regions (the DexGraspNet-style baseline's 4 resampled contacts); None for ours
     contact_index: torch.Tensor | None = None
+
+    def rows(self, sl: slice, init: InitialPoses | None = None) -> "OptimResult":
+        """These rows of the result (copies), with ``init`` as their initial poses."""
+        return OptimResult(self.wrist_pos[sl].clone(), self.wrist_rot[sl].clone(), self.q[sl].clone(),
+                           {k: v[sl].clone() for k, v in self.energies.items()}, init,
+                           None if self.contact_index is None else self.contact_index[sl].clone())
 
 
 @dataclass

@@ -211,6 +211,12 @@ class SDFGrid:
         return _interpolate(self.values.reshape(-1), self.origin, self.voxel, self._upper, self._strides,
                             self._corners, p, grad_differentiable, gradient)
 
+    def distance_where(self, points: "torch.Tensor", mask: "torch.Tensor", exact_outside: bool = True
+                       ) -> "torch.Tensor":
+        """``(M,)`` signed distance of ``points[mask]`` (``points`` (B, ..., 3), ``mask`` its leading shape), e.g.
+        only the points inside the grid box; :class:`StackedSDF` answers each in its row's grid."""
+        return self.distance(points[mask], exact_outside)
+
     def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
         """``(...,)`` distance from ``points`` ``(..., 3)`` to the box the grid covers (0 inside it)."""
         import torch
@@ -268,7 +274,9 @@ class StackedSDF:
         self._upper = torch.stack([g._upper for g in self.grids])  # (G, 3)
         self._strides = torch.stack([g._strides for g in self.grids])  # (G, 3)
         self._corners = torch.stack([g._corners + int(o) for g, o in zip(self.grids, offsets)])  # (G, 8)
-        self._box = torch.as_tensor(np.stack([g.bounds for g in self.grids]), device=dev)  # (G, 2, 3) float64
+        self._hi = self._origin + self._upper * self._voxel  # (G, 3) the last node (the clamp of a bound)
+        self._bounds = np.stack([g.bounds for g in self.grids])  # (G, 2, 3) float64, as SDFGrid.bounds
+        self._box: dict = {}  # dtype -> (G, 2, 3) tensor of _bounds
 
     @property
     def device(self):
@@ -300,13 +308,14 @@ class StackedSDF:
         batch's points, e.g. those inside their grid's box); differentiable w.r.t. ``points``."""
         import torch
 
-        p = torch.as_tensor(points)
-        flat = p.reshape(-1, 3).to(self.values.device, torch.float32)
         ids = torch.as_tensor(grids, dtype=torch.long, device=self.values.device).reshape(-1)
-        d, _, out = self._interp(flat, ids, False, False)
-        if out.any():
-            d, _ = self._fill_outside(flat, ids, out, d, None, exact_outside)
-        return d.to(p.dtype)
+        return self._eval(points, ids, exact_outside, False, False).distance
+
+    def distance_where(self, points: "torch.Tensor", mask: "torch.Tensor", exact_outside: bool = True
+                       ) -> "torch.Tensor":
+        """As :meth:`SDFGrid.distance_where`, each point in its row's grid."""
+        return self.distance_at(points[mask], self.rows.view(-1, *([1] * (mask.dim() - 1))).expand(mask.shape)[mask],
+                                exact_outside)
 
     def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
         """``(B, ...)`` distance from each row's points to the box its grid covers (0 inside)."""
@@ -314,7 +323,9 @@ class StackedSDF:
 
         ids = self._ids(points.shape)
         flat = points.reshape(-1, 3)
-        box = self._box.to(flat.dtype)[ids]
+        if flat.dtype not in self._box:
+            self._box[flat.dtype] = torch.as_tensor(self._bounds, dtype=flat.dtype, device=self.device)
+        box = self._box[flat.dtype][ids]
         lo, hi = box[:, 0], box[:, 1]
         return (torch.relu(lo - flat) + torch.relu(flat - hi)).norm(dim=-1).view(points.shape[:-1])
 
@@ -324,7 +335,14 @@ class StackedSDF:
         pts = torch.as_tensor(points)
         if pts.shape[-1] != 3:
             raise ValueError(f"points must have shape (..., 3), got {tuple(pts.shape)}")
-        ids = self._ids(pts.shape)
+        return self._eval(pts, self._ids(pts.shape), exact_outside, grad_differentiable, gradient)
+
+    def _eval(self, pts: "torch.Tensor", ids: "torch.Tensor", exact_outside: bool, grad_differentiable: bool,
+              gradient: bool) -> SDFQuery:
+        """Points (..., 3) whose flattened grid indices are ``ids``: interpolation, then the outside fill."""
+        import torch
+
+        pts = torch.as_tensor(pts)
         batch = pts.shape[:-1]
         p = pts.reshape(-1, 3).to(self.values.device, torch.float32)
         d, g, out = self._interp(p, ids, grad_differentiable, gradient)
@@ -343,9 +361,7 @@ class StackedSDF:
                     d, g = dk, gk
             return d, g
         po, io = p[out], ids[out]
-        lo = self._origin[io]
-        hi = (self._origin + self._upper * self._voxel)[io]
-        clamped = torch.minimum(torch.maximum(po.detach(), lo), hi)
+        clamped = torch.minimum(torch.maximum(po.detach(), self._origin[io]), self._hi[io])
         dc, gc, _ = self._interp(clamped, io, False, g is not None)
         return _box_bound(d, g, out, po, clamped, dc, gc)
 
@@ -383,6 +399,7 @@ def _interpolate(values: "torch.Tensor", origin, voxel, upper, strides, corners,
         gz = cy[:, 1] - cy[:, 0]
         grad = torch.stack([gx, gy, gz], -1) / voxel
     return d, grad, out
+
 
 def _box_bound(d, g, out, po, clamped, dc, gc):
     """``d`` / ``g`` with the points ``out`` (at ``po``, outside the grid box) set to the cheap bound: the grid's

@@ -131,5 +131,8 @@ def test_stacked_grids_answer_each_row_as_its_own_grid(mug, mug_sdf):
     some = torch.tensor([[True] * 30 + [False] * 30] * 4)  # a subset of each row, named by grid
     at = stacked.distance_at(pts.detach()[some], rows[:, None].expand(4, 60)[some], exact_outside=False)
     assert torch.equal(at, stacked.distance(pts.detach(), exact_outside=False)[some])
+    assert torch.equal(stacked.distance_where(pts.detach(), some, exact_outside=False), at)
+    assert torch.equal(box.distance_where(pts.detach(), some, exact_outside=False),
+                       box.distance(pts.detach(), exact_outside=False)[some])
     with pytest.raises(ValueError, match="B=4"):
         stacked.distance(pts[:2])
