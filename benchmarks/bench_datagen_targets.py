@@ -26,12 +26,16 @@ TARGETS = [  # (metric, comparison, threshold, label)
 ]
 
 
+def _items(text: str) -> list[str]:
+    return [kv for kv in text.split(",") if kv.strip()]
+
+
 def main() -> None:
     import torch
     from rich.console import Console
 
-    from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_contacts, parse_states, resolve_objects,
-                                              resolve_types)
+    from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_states, resolve_objects, resolve_types,
+                                              sampler_settings)
     from omnidex_core.config import DEVICES, resolve_device
     from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
@@ -58,6 +62,8 @@ def main() -> None:
                     "use the sampler's predicted votes (GenerateConfig.part_plan)")
     ap.add_argument("--contacts", default="", help="AC-Sampler settings over the defaults, e.g. 'clear_keep=1' "
                     "(numeric ContactSamplerConfig fields; GenerateConfig.sampler['contacts'])")
+    ap.add_argument("--initial", default="", help="Tax-DFCSampler settings over the defaults, e.g. 'spread=3' "
+                    "(numeric InitialSamplerConfig fields; GenerateConfig.sampler['initial'])")
     ap.add_argument("--states", default="", help="pregrasp / squeeze settings over the defaults, e.g. "
                     "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
     ap.add_argument("--device", default="cpu", choices=DEVICES, help="where the workers synthesise "
@@ -70,9 +76,8 @@ def main() -> None:
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=not args.random_parts, part_plan=args.part_plan, settle=args.settle,
-                         sampler={"contacts": c} if (c := parse_contacts([kv for kv in args.contacts.split(",")
-                                                                           if kv.strip()])) else {},
-                         states=parse_states([kv for kv in args.states.split(",") if kv.strip()]))
+                         sampler=sampler_settings(_items(args.contacts), _items(args.initial)),
+                         states=parse_states(_items(args.states)))
     device = resolve_device(args.device)
     t0 = time.perf_counter()
     run = run_generate(out, cfg, workers=args.workers, device=device, group=args.group)

@@ -131,6 +131,26 @@ def parse_contacts(items: list[str] | None) -> dict[str, float | int]:
                          tuple(ContactSamplerConfig.model_fields), "AC-Sampler setting")
 
 
+def parse_initial(items: list[str] | None) -> dict[str, float | int]:
+    """``["spread=3"]`` -> Tax-DFCSampler settings over the defaults, checked by ``InitialSamplerConfig``
+    (``GenerateConfig.sampler["initial"]``; its numeric fields except ``batch``, which is the unit's size)."""
+    from ..datagen.initial import InitialSamplerConfig
+
+    fields = tuple(n for n, f in InitialSamplerConfig.model_fields.items()
+                   if f.annotation in (int, float) and n != "batch")
+    return _parse_fields(items, InitialSamplerConfig, "--initial", "spread=3", fields, "Tax-DFCSampler setting")
+
+
+def sampler_settings(contacts: list[str] | None, initial: list[str] | None) -> dict:
+    """``GenerateConfig.sampler`` from the ``--contacts`` and ``--initial`` items (only the sections given)."""
+    out = {}
+    if c := parse_contacts(contacts):
+        out["contacts"] = c
+    if i := parse_initial(initial):
+        out["initial"] = i
+    return out
+
+
 def parse_states(items: list[str] | None) -> dict:
     """``["squeeze_force=6", "pad.squeeze_force=4"]`` -> pregrasp / squeeze settings over the defaults
     (``GenerateConfig.states``), checked by ``StatesConfig``: its numeric fields, and ``OPPOSITION.squeeze_force``
@@ -251,6 +271,9 @@ def attach(app: typer.Typer) -> None:
                                                      "defaults, NAME=VALUE (repeatable), e.g. --contacts "
                                                      "clear_keep=0.5 (fields of datagen.contacts."
                                                      "ContactSamplerConfig)."),
+        initial: Optional[list[str]] = typer.Option(None, "--initial", help="Tax-DFCSampler setting over the "
+                                                    "defaults, NAME=VALUE (repeatable), e.g. --initial spread=3 "
+                                                    "(numeric fields of datagen.initial.InitialSamplerConfig)."),
         states: Optional[list[str]] = typer.Option(None, "--states", help="Pregrasp / squeeze setting over the "
                                                    "defaults, NAME=VALUE (repeatable; numeric fields of "
                                                    "datagen.states.StatesConfig), OPPOSITION.squeeze_force=VALUE "
@@ -278,8 +301,7 @@ def attach(app: typer.Typer) -> None:
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
                              part_plan=part_plan,
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
-                             sampler={"contacts": c} if (c := parse_contacts(contacts)) else {},
-                             states=parse_states(states))
+                             sampler=sampler_settings(contacts, initial), states=parse_states(states))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device(), group)
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,

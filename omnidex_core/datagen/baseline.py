@@ -54,6 +54,7 @@ from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .configuration import DataGenError
 from .energies import (DexGraspNetWeights, dexgraspnet_energy, object_sdf, penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index)
+from .initial import farthest_points
 from .optimize import ObjectGeometry, object_geometry
 from .types import GraspConfiguration, InitialPoses, OptimResult
 
@@ -149,19 +150,6 @@ def part_target(asset: "ObjectAsset", part: str, n: int = 512, seed: int = 0, dt
 
 
 # -- initialisation ----------------------------------------------------------------------------------------------
-def _farthest_points(pts: torch.Tensor, k: int, start: int) -> torch.Tensor:
-    """Indices (k,) of a farthest-point subset of pts (N, 3), starting at ``start``."""
-    n = pts.shape[0]
-    k = min(k, n)
-    idx = torch.empty(k, dtype=torch.long)
-    idx[0] = start
-    d = (pts - pts[start]).square().sum(-1)
-    for i in range(1, k):
-        idx[i] = int(torch.argmax(d))
-        d = torch.minimum(d, (pts - pts[idx[i]]).square().sum(-1))
-    return idx
-
-
 def _perpendicular(v: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """A random unit vector perpendicular to each row of v (B, 3)."""
     r = rng.normal(size=v.shape)
@@ -197,7 +185,7 @@ def dexgraspnet_init(hand: "HandModel", asset: "ObjectAsset", batch: int, rng: n
         on_part = s.labels[near] == asset.part_index(part)
         if on_part.any():
             dense = dense[on_part]
-    pick = _farthest_points(torch.as_tensor(dense), batch, int(rng.integers(len(dense)))).numpy()
+    pick = farthest_points(torch.as_tensor(dense), batch, int(rng.integers(len(dense)))).numpy()
     if len(pick) < batch:  # fewer candidates than samples: reuse them (different tilts/rolls/joints below)
         pick = pick[rng.integers(len(pick), size=batch)]
     p = dense[pick]

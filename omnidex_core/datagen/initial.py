@@ -20,7 +20,9 @@ For each candidate (``batch * oversample`` per round, ``rolls`` wrist rolls each
 6. idle (non-active) fingers: each moved a random fraction of the way from the pregrasp pose to ``open`` (+ small
    noise), clamped into the limits; active fingers get ``joint_noise``;
 7. the skeleton-object collision count: hand links with a surface sample inside the object SDF (deeper than
-   ``collision_margin``); candidates with count < tau are kept (Alg. 1 line 17);
+   ``collision_margin``); candidates with count < tau are kept (Alg. 1 line 17); with ``spread`` > 1 rounds go
+   on until spread x batch pass, and a farthest-point subset of batch of them (wrist rotation and position) is
+   kept instead of the first batch;
 8. targets: every designated contact region's centre is projected along +-v (the direction that runs into its
    pad) onto the object by ray casting (SDF projection for misses/inside points), snapped to the target part when
    it lands elsewhere; the two primary regions take the primary contacts themselves.
@@ -42,8 +44,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..hands.model import HandModel
     from ..objects.asset import ObjectAsset
 
-__all__ = ["InitialSamplerConfig", "sample_initial_poses", "joint_fingers", "active_joint_mask",
-           "collision_count", "NoInitialPosesError", "sample_starts"]
+__all__ = ["InitialSamplerConfig", "sample_initial_poses", "farthest_points", "SPREAD_SCALE", "joint_fingers",
+           "active_joint_mask", "collision_count", "NoInitialPosesError", "sample_starts"]
 
 
 class NoInitialPosesError(DataGenError):
@@ -74,6 +76,25 @@ class InitialSamplerConfig(BaseModel):
     swap: bool = True
     snap_to_part: bool = True
     fill: bool = False  # too few kept: top up with the least-colliding rejected candidates
+    spread: float = Field(1.0, ge=1, description="draw rounds until spread x batch candidates pass (within "
+                          "max_rounds) and keep a farthest-point subset of batch of them over wrist rotation and "
+                          "position (farthest_points on [R, wrist / SPREAD_SCALE]); 1: the first batch that pass")
+
+
+SPREAD_SCALE = 0.1  # m of wrist translation that weigh as much as a unit of rotation-matrix distance in `spread`
+
+
+def farthest_points(x: torch.Tensor, k: int, start: int) -> torch.Tensor:
+    """Indices (min(k, N),) of a farthest-point subset of the rows of x (N, D) (Euclidean), from row ``start``."""
+    n = x.shape[0]
+    k = min(k, n)
+    idx = torch.empty(k, dtype=torch.long)
+    idx[0] = start
+    d = (x - x[start]).square().sum(-1)
+    for i in range(1, k):
+        idx[i] = int(torch.argmax(d))
+        d = torch.minimum(d, (x - x[idx[i]]).square().sum(-1))
+    return idx
 
 
 # -- hand helpers ---------------------------------------------------------------------------------------------
@@ -234,10 +255,12 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     """B (<= ``batch``) initial poses whose skeleton-object collision count is below ``collision_threshold``.
 
     ``options``: the other fields of :class:`InitialSamplerConfig` (oversample, rolls, blends, max_rounds, clearance,
-    collision_margin, collision_points, joint_noise, idle_open, blend_steps, close, swap, snap_to_part, fill).
+    collision_margin, collision_points, joint_noise, idle_open, blend_steps, close, swap, snap_to_part, fill,
+    spread).
     Returns fewer than ``batch`` poses when too few pass within ``max_rounds`` (``fill=True`` tops up with the
     least-colliding rejected ones); raises :class:`NoInitialPosesError` when none pass and ``fill`` is off.
-    ``stats``: candidates, kept, acceptance (kept poses / candidates tried, after the best of ``rolls``),
+    ``stats``: candidates, passed (those below tau, before ``spread`` chooses), kept, acceptance (kept poses /
+    candidates tried, after the best of ``rolls``),
     roll_acceptance (per (candidate, roll)), rounds, mean_blend."""
     cfg = InitialSamplerConfig(batch=batch, noise=noise, collision_threshold=collision_threshold, **options)
     dev, dt = hand.device, hand.dtype
@@ -254,9 +277,10 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     kept: list[dict[str, torch.Tensor]] = []
     rejected: list[dict[str, torch.Tensor]] = []
     n_kept, rounds, tried, roll_ok, roll_tot, n_passed_total = 0, 0, 0, 0, 0, 0
-    while n_kept < cfg.batch and rounds < cfg.max_rounds:
+    want = int(math.ceil(cfg.batch * cfg.spread))  # passing candidates to choose the batch from
+    while n_kept < want and rounds < cfg.max_rounds:
         rounds += 1
-        M = max(int(math.ceil(cfg.batch * cfg.oversample)), cfg.min_candidates)
+        M = max(int(math.ceil(want * cfg.oversample)), cfg.min_candidates)
         tried += M
         j = torch.as_tensor(rng.integers(n_pairs, size=M), device=dev)
         p, nr = P_all[j].clone(), N_all[j].clone()
@@ -324,7 +348,14 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
         if cfg.fill:
             rejected.append({key: val[~passed] for key, val in cand.items()})
 
-    sel = {key: torch.cat([d[key] for d in kept])[:cfg.batch] for key in kept[0]}
+    pool = {key: torch.cat([d[key] for d in kept]) for key in kept[0]}
+    n_pool = pool["q"].shape[0]
+    if cfg.spread > 1 and n_pool > cfg.batch:  # the most spread wrist poses among those that passed
+        feat = torch.cat([pool["wrist_rot"].reshape(n_pool, 9), pool["wrist_pos"] / SPREAD_SCALE], 1)
+        pick = farthest_points(feat.cpu(), cfg.batch, int(rng.integers(n_pool))).to(dev)
+        sel = {key: val[pick] for key, val in pool.items()}
+    else:
+        sel = {key: val[:cfg.batch] for key, val in pool.items()}
     n_pass = sel["q"].shape[0]
     if n_pass < cfg.batch and cfg.fill and rejected:
         rej = {key: torch.cat([d[key] for d in rejected]) for key in rejected[0]}
@@ -368,7 +399,8 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
         kpos = regions.index(ri)
         tp_t[:, kpos], tn_t[:, kpos] = sel["points"][:, slot], sel["normals"][:, slot]
 
-    stats = {"candidates": float(tried), "kept": float(n_pass), "returned": float(B),
+    stats = {"candidates": float(tried), "passed": float(n_passed_total), "kept": float(n_pass),
+             "returned": float(B),
              "acceptance": n_passed_total / max(tried, 1), "roll_acceptance": roll_ok / max(roll_tot, 1),
              "rounds": float(rounds), "mean_blend": float(sel["blend"].mean()),
              "targets_snapped": float((lab != asset.part_index(config.part)).mean()) if cfg.snap_to_part else 0.0,

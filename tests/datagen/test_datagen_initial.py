@@ -10,7 +10,7 @@ import torch
 
 from omnidex_core.datagen.configuration import f_config
 from omnidex_core.datagen.contacts import sample_primary_contacts
-from omnidex_core.datagen.initial import joint_fingers, sample_initial_poses
+from omnidex_core.datagen.initial import SPREAD_SCALE, farthest_points, joint_fingers, sample_initial_poses
 
 from sampler_scenes import hand, obj, region_centres
 
@@ -141,6 +141,28 @@ def test_initial_poses_are_deterministic_given_the_seed():
         outs.append(sample_initial_poses(h, a, cfg, pc, rng, batch=8))
     for name in ("wrist_pos", "wrist_rot", "q", "center", "target_points"):
         assert torch.equal(getattr(outs[0], name), getattr(outs[1], name)), name
+
+
+def test_farthest_points_takes_the_far_end_then_what_lies_farthest_from_both():
+    x = torch.tensor([[0.0], [1.0], [2.0], [10.0], [6.0]])
+    assert farthest_points(x, 3, 0).tolist() == [0, 3, 4]
+    assert farthest_points(x, 9, 1).tolist() == [1, 3, 4, 0, 2]  # never more than there are rows
+
+
+def _closest_pair(init) -> float:
+    f = torch.cat([init.wrist_rot.reshape(-1, 9), init.wrist_pos / SPREAD_SCALE], 1)
+    d = torch.cdist(f, f) + 1e9 * torch.eye(f.shape[0])
+    return float(d.min())
+
+
+@pytest.mark.parametrize("type_id,part", [(9, "cap"), (1, "body")])
+def test_spread_keeps_a_batch_of_wrist_poses_farther_apart_that_still_pass(type_id, part):
+    for seed in range(3):
+        *_, first = _run("leap", type_id, "bottle_000", part, seed)
+        *_, spread = _run("leap", type_id, "bottle_000", part, seed, spread=4.0)
+        assert spread.q.shape[0] == B and int(spread.collisions.max()) < 1  # as many, every one collision-free
+        assert spread.stats["passed"] >= 4 * B  # chosen among four times as many that passed
+        assert _closest_pair(spread) > 1.5 * _closest_pair(first)
 
 
 def test_impossible_threshold_gives_fewer_or_a_clear_error():

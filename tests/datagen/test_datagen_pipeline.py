@@ -314,11 +314,12 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
                               "--weight", "vote=1", "--weight", "resist=2.5", "--weight", "pad.normal=30",
                               "--optim", "vote_start=0.5", "--optim", "vote_local=128", "--contacts", "clear_keep=0.5",
-                              "--part-plan", "votes", "--states", "pad.squeeze_force=4", "--states",
+                              "--initial", "spread=2", "--part-plan", "votes", "--states", "pad.squeeze_force=4", "--states",
                               "squeeze_force=6", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
-    assert params["sampler"] == {"contacts": {"clear_keep": 0.5}} and params["part_plan"] == "votes"
+    assert params["sampler"] == {"contacts": {"clear_keep": 0.5}, "initial": {"spread": 2.0}}
+    assert params["part_plan"] == "votes"
     assert params["states"] == {"squeeze_force": 6.0, "squeeze_force_by_opposition": {"pad": 4.0}}
     assert params["optim"] == {"steps": 5, "weights": {"vote": 1.0, "resist": 2.5}, "vote_start": 0.5,
                                "vote_local": 128, "weights_by_opposition": {"pad": {"normal": 30.0}}}
@@ -333,6 +334,9 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--optim", "steps=2.5", ["--optim", "steps"]),
                             ("--contacts", "clear=1", ["unknown AC-Sampler setting", "clear_keep"]),
                             ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"]),
+                            ("--initial", "spred=3", ["unknown Tax-DFCSampler setting", "spread"]),
+                            ("--initial", "batch=3", ["unknown Tax-DFCSampler setting"]),
+                            ("--initial", "spread=0.5", ["--initial", "spread", "greater than or equal"]),
                             ("--part-plan", "best", ["--part-plan", "'best'", "match"]),
                             ("--states", "squeeze=1", ["unknown pregrasp / squeeze setting", "squeeze_force"]),
                             ("--states", "pad.backoff=0.01", ["per opposition", "pad.squeeze_force"]),
