@@ -76,7 +76,7 @@ def _stiffer(scale: float):
 
 def _trace(run: str, groups, protocol) -> None:
     from omnidex_core.dataset.store import DatasetStore
-    from omnidex_core.sim.protocols import _displacement
+    from omnidex_core.sim.protocols import displacement
     from omnidex_core.sim.validate import SceneCache, dataset_object
 
     store = DatasetStore.open(run)
@@ -88,14 +88,12 @@ def _trace(run: str, groups, protocol) -> None:
             for r in group:
                 backend, _ = scenes.get(r)
                 g = r.states()
-                backend.reset(g.pregrasp)
-                start = backend.object_pose()
-                protocol._move(backend, g.pregrasp, g.grasp, protocol.waypoints, protocol.steps_per_waypoint)
-                a, na = _displacement(start, backend.object_pose()), touching(backend)
-                protocol._move(backend, g.grasp, g.squeeze, protocol.waypoints, protocol.steps_per_waypoint)
-                b, nb = _displacement(start, backend.object_pose()), touching(backend)
+                start = protocol.approach(backend, g)
+                a, na = displacement(start, backend.object_pose()), touching(backend)
+                protocol.squeeze(backend, g)
+                b, nb = displacement(start, backend.object_pose()), touching(backend)
                 backend.step(int(round(1.0 / protocol.physics.timestep)))
-                c = _displacement(start, backend.object_pose())
+                c = displacement(start, backend.object_pose())
                 rows.append((a, b, c, na, nb))
             med = statistics.median
             rot = [round(med(x[k][1] for x in rows), 1) for k in range(3)]

@@ -16,7 +16,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, get_args
+from typing import Any, Literal, NamedTuple, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
@@ -374,6 +374,17 @@ def generate_unit(dataset: str, cfg: GenerateConfig, unit: WorkUnit, device: str
     return generate_units(dataset, cfg, [unit], device)[0]
 
 
+class _Sampled(NamedTuple):
+    """An omnidex unit sampled in :func:`generate_units` and waiting for its batch's optimisation."""
+
+    unit: WorkUnit
+    asset: Any
+    gtype: Any
+    config: Any
+    init: Any
+    timings: dict[str, float]
+
+
 def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit], device: str = "cpu"
                    ) -> list[UnitResult]:
     """Generate (and validate) several work units in one worker, one :class:`UnitResult` per unit, in order.
@@ -390,7 +401,7 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
     torch.set_num_threads(1)
     hand = _hand_on(cfg.hand, device)
     results: dict[str, UnitResult] = {}
-    ready: list[tuple] = []  # omnidex units sampled, to optimise: (unit, asset, gtype, config, init, timings)
+    ready: list[_Sampled] = []
     for unit in units:
         seed = unit_seed(cfg.seed, unit.key)
         rng = np.random.default_rng(seed)
@@ -400,7 +411,7 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
         try:
             if cfg.method == "omnidex":
                 config, init = _sample(cfg, hand, asset, gtype, unit, rng, timings)
-                ready.append((unit, asset, gtype, config, init, timings))
+                ready.append(_Sampled(unit, asset, gtype, config, init, timings))
             else:
                 config, res = _synthesise_baseline(cfg, hand, asset, gtype, unit, rng, timings)
                 results[unit.key] = _finish_unit(cfg, unit, hand, asset, gtype, config, res, timings)
@@ -411,14 +422,14 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
         from .optimize import batch_key, optimise_many
 
         buckets: dict[tuple, list[int]] = {}
-        for i, (*_, init, _) in enumerate(ready):
-            buckets.setdefault(batch_key(init), []).append(i)
+        for i, r in enumerate(ready):
+            buckets.setdefault(batch_key(r.init), []).append(i)
         for rows in buckets.values():
             t = time.perf_counter()
-            optimised = optimise_many(hand, [(ready[i][1], ready[i][4]) for i in rows],
+            optimised = optimise_many(hand, [(ready[i].asset, ready[i].init) for i in rows],
                                       optim_config(cfg.optim, hand))
             spent = time.perf_counter() - t
-            total = sum(ready[i][4].q.shape[0] for i in rows)
+            total = sum(ready[i].init.q.shape[0] for i in rows)
             for i, res in zip(rows, optimised):
                 unit, asset, gtype, config, init, timings = ready[i]
                 timings["optimise"] = spent * init.q.shape[0] / total  # the batch's time, shared by grasps

@@ -68,8 +68,8 @@ class PrimaryContacts:
     stats: dict[str, float] = field(default_factory=dict)  # sampler bookkeeping (candidates, acceptance, ...)
 
 
-# InitialPoses fields that are one per unit rather than one per row (InitialPoses.concat)
-_SHARED = ("target_regions", "active_joints", "config", "stats")
+# InitialPoses fields that are one per unit rather than one per row (InitialPoses.concat keeps the first unit's)
+_SHARED = ("target_regions", "active_joints", "config")
 
 
 @dataclass
@@ -97,12 +97,13 @@ class InitialPoses:
         """One batch of several units' poses, rows in order; the units must share the configuration's regions and
         moving joints (the first unit's ``target_regions``, ``active_joints`` and ``config`` are kept, ``stats``
         dropped)."""
-        first = inits[0]
-        per_row = {f.name: torch.cat([getattr(i, f.name) for i in inits]) for f in fields(cls)
-                   if f.name not in _SHARED and f.name != "target_labels"}
-        labels = [i.target_labels for i in inits]
-        return cls(**per_row, **{n: getattr(first, n) for n in _SHARED if n != "stats"},
-                   target_labels=torch.cat(labels) if all(x is not None for x in labels) else None)
+        per_row = {}
+        for f in fields(cls):
+            if f.name in _SHARED or f.name == "stats":
+                continue
+            vals = [getattr(i, f.name) for i in inits]  # an optional one (target_labels) only if every unit has it
+            per_row[f.name] = torch.cat(vals) if all(v is not None for v in vals) else None
+        return cls(**per_row, **{n: getattr(inits[0], n) for n in _SHARED})
 
 
 @dataclass

@@ -314,8 +314,7 @@ class StackedSDF:
     def distance_where(self, points: "torch.Tensor", mask: "torch.Tensor", exact_outside: bool = True
                        ) -> "torch.Tensor":
         """As :meth:`SDFGrid.distance_where`, each point in its row's grid."""
-        return self.distance_at(points[mask], self.rows.view(-1, *([1] * (mask.dim() - 1))).expand(mask.shape)[mask],
-                                exact_outside)
+        return self.distance_at(points[mask], self._ids(points.shape)[mask.reshape(-1)], exact_outside)
 
     def box_distance(self, points: "torch.Tensor") -> "torch.Tensor":
         """``(B, ...)`` distance from each row's points to the box its grid covers (0 inside)."""

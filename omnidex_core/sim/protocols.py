@@ -24,7 +24,7 @@ from ..errors import UnknownNameError
 from .backend import PhysicsSettings, SimBackend, SimScene
 from .types import DIRECTIONS, DirectionResult, GraspStates, HandPose, Pose, ValidationResult
 
-__all__ = ["Protocol", "FCProtocol", "Gravity6Protocol", "PROTOCOLS", "get_protocol", "interpolate",
+__all__ = ["Protocol", "FCProtocol", "Gravity6Protocol", "PROTOCOLS", "get_protocol", "interpolate", "displacement",
            "quat_angle_deg"]
 
 
@@ -51,7 +51,8 @@ def quat_angle_deg(q0: np.ndarray, q1: np.ndarray) -> float:
     return float(np.degrees(2.0 * np.arccos(min(1.0, d))))
 
 
-def _displacement(start: Pose, now: Pose) -> tuple[float, float]:
+def displacement(start: Pose, now: Pose) -> tuple[float, float]:
+    """How far the object moved from ``start`` to ``now``: translation (m) and rotation (degrees)."""
     return float(np.linalg.norm(now.pos - start.pos)), quat_angle_deg(start.quat, now.quat)
 
 
@@ -109,15 +110,25 @@ class FCProtocol(BaseModel, Protocol):
         """From a reset at the pregrasp, close the hand (pregrasp -> grasp -> squeeze) as every direction's test
         does; returns the object's pose at the reset (the reference of the displacement limits). ``run`` closes
         once per grasp on backends with exact snapshots (:meth:`SimBackend.save_state`), else once per direction."""
+        start = self.approach(backend, grasp)
+        self.squeeze(backend, grasp)
+        return start
+
+    def approach(self, backend: SimBackend, grasp: GraspStates) -> Pose:
+        """The closing's first half: reset at the pregrasp, then pregrasp -> grasp; returns the object's pose at
+        the reset."""
         backend.reset(grasp.pregrasp)
         start = backend.object_pose()
         self._move(backend, grasp.pregrasp, grasp.grasp, self.waypoints, self.steps_per_waypoint)
-        self._move(backend, grasp.grasp, grasp.squeeze, self.waypoints, self.steps_per_waypoint)
         return start
+
+    def squeeze(self, backend: SimBackend, grasp: GraspStates) -> None:
+        """The closing's second half, from where :meth:`approach` left the hand: grasp -> squeeze."""
+        self._move(backend, grasp.grasp, grasp.squeeze, self.waypoints, self.steps_per_waypoint)
 
     def moved_too_far(self, start: Pose, now: Pose) -> bool:
         """Whether the object moved past the protocol's translation or rotation limit (or diverged)."""
-        trans, rot = _displacement(start, now)
+        trans, rot = displacement(start, now)
         return trans >= self.max_translation_m or rot >= self.max_rotation_deg or not np.isfinite(trans)
 
     def run(self, backend: SimBackend, scene: SimScene, grasp: GraspStates) -> ValidationResult:
@@ -151,12 +162,12 @@ class FCProtocol(BaseModel, Protocol):
                 backend.step(self.check_every)
                 t = (k + 1) * self.check_every * dt
                 now = backend.object_pose()
-                trans, rot = _displacement(start, now)
+                trans, rot = displacement(start, now)
                 if self.moved_too_far(start, now):
                     passed = False
                     break
                 if self.steady_stop:
-                    d_trans, d_rot = _displacement(prev, now)
+                    d_trans, d_rot = displacement(prev, now)
                     resting = resting + 1 if d_trans < self.steady_m and d_rot < self.steady_deg else 0
                     left = n_checks - k - 1
                     if resting >= 2 and trans + left * self.steady_m < self.max_translation_m \
@@ -225,7 +236,7 @@ class Gravity6Protocol(BaseModel, Protocol):
             # DexGraspNet puts gravity along -y of a world rotated by R (so the z-rotations differ too)
             backend.set_gravity(R.T @ np.array([0.0, -self.gravity, 0.0]))
             backend.step(steps)
-            trans, rot = _displacement(start, backend.object_pose())
+            trans, rot = displacement(start, backend.object_pose())
             touching = any(c.other == "object" for c in backend.contacts(self.contact_margin_m))
             result.directions.append(DirectionResult(name, touching, trans, rot, self.duration_s))
         backend.set_gravity(np.zeros(3))

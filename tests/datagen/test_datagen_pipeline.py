@@ -314,8 +314,8 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                               "--batch", "1", "--out", str(out), "--workers", "1", "--sim", "none", "--steps", "5",
                               "--weight", "vote=1", "--weight", "resist=2.5", "--weight", "pad.normal=30",
                               "--optim", "vote_start=0.5", "--optim", "vote_local=128", "--contacts", "clear_keep=0.5",
-                              "--initial", "spread=2", "--part-plan", "votes", "--states", "pad.squeeze_force=4", "--states",
-                              "squeeze_force=6", "--json"])
+                              "--initial", "spread=2", "--part-plan", "votes", "--states", "pad.squeeze_force=4",
+                              "--states", "squeeze_force=6", "--json"])
     assert res.exit_code == 0, res.output
     params = DatasetStore.open(out).manifest.params
     assert params["sampler"] == {"contacts": {"clear_keep": 0.5}, "initial": {"spread": 2.0}}
