@@ -43,6 +43,8 @@ only those whose validation succeeded; success, penetration and match rates alwa
   ablation, e.g. the parts the configuration sampler may target), else every non-empty ``intended_part`` or
   ``affordance_vote`` that occurs for that object in the table. Grasps with an empty vote (no contact) or a vote
   outside the candidates are left out (``n_affordance_unassigned``).
+  ``kl_affordance_planned``: the same KL of the ``intended_part`` column over the same candidates, i.e. of the
+  plan before any grasp is realised (a floor the plan sets: parts that few types fit get few grasps planned).
 * ``pca_cumulative`` -- the benchmark's diversity: PCA of the pooled (all objects) feature rows
   [wrist xyz (m), wrist rotation vector (rad, of the quaternion itself, angle in [0, pi]), joints (rad)],
   centred, not scaled; the cumulative explained-variance ratio of the top 1..5 components (lower = more diverse).
@@ -111,6 +113,7 @@ class DatasetMetrics(BaseModel):
     ahd_pairs: int = 0
     kl_affordance: float | None = None
     n_affordance_unassigned: int = 0
+    kl_affordance_planned: float | None = None
     # benchmark
     pca_cumulative: list[float] = Field(default_factory=list)
     n_validated: int = 0
@@ -333,12 +336,14 @@ def _subsample_maps(grasp_ids: Sequence[str], contact_maps: Mapping[str, Any], o
 
 
 # -- affordance KL -----------------------------------------------------------------------------------------------
-def affordance_kl(grasps_df, target_parts: Mapping[str, Sequence[str]] | None = None) -> tuple[float | None, int]:
-    """Mean over objects of KL(votes || uniform over candidate parts) and the number of unassigned grasps."""
-    if not len(grasps_df) or "affordance_vote" not in grasps_df:
+def affordance_kl(grasps_df, target_parts: Mapping[str, Sequence[str]] | None = None,
+                  column: str = "affordance_vote") -> tuple[float | None, int]:
+    """Mean over objects of KL(votes || uniform over candidate parts) and the number of unassigned grasps.
+    ``column="intended_part"``: the same for the planned parts (the plan's own KL, which realisation adds to)."""
+    if not len(grasps_df) or column not in grasps_df:
         return None, len(grasps_df)
     objs = np.asarray(grasps_df["object"]).tolist()
-    votes = [v if isinstance(v, str) else "" for v in grasps_df["affordance_vote"]]
+    votes = [v if isinstance(v, str) else "" for v in grasps_df[column]]
     intended = ([v if isinstance(v, str) else "" for v in grasps_df["intended_part"]]
                 if "intended_part" in grasps_df else [""] * len(votes))
     kls, unassigned = [], 0
@@ -473,7 +478,8 @@ def _diversity(df, hand_name, feasible_type_ids, contact_maps, target_parts, cfg
         out.update(ahd_cm=float(np.mean(scores)) if scores else None, ahd_pairs=pairs)
 
     kl_a, un_a = affordance_kl(df, target_parts)
-    out.update(kl_affordance=kl_a, n_affordance_unassigned=un_a)
+    out.update(kl_affordance=kl_a, n_affordance_unassigned=un_a,
+               kl_affordance_planned=affordance_kl(df, target_parts, column="intended_part")[0])
     out["pca_cumulative"] = pca_diversity(qpos_features(np.stack(_qpos(df, cfg.state))), cfg.pca_components)
     return out
 
@@ -548,6 +554,7 @@ METRIC_COLUMNS: tuple[tuple[str, str, str, str], ...] = (
     ("STD joint (rad)", "std_joint_rad", "↑", "{:.3f}"),
     ("AHD (cm)", "ahd_cm", "↓", "{:.3f}"),
     ("KL aff", "kl_affordance", "↓", "{:.3f}"),
+    ("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}"),
     ("PCA1/3/5", "pca_cumulative", "↓", ""),
     ("success", "success_rate", "↑", "{:.1%}"),
     ("pen mean/max (mm)", "mean_penetration_mm", "↓", ""),

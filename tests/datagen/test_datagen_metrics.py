@@ -178,6 +178,18 @@ def test_affordance_kl_per_object_over_candidate_parts():
     assert m.kl_affordance == pytest.approx(kl) and m.n_affordance_unassigned == 1
 
 
+def test_planned_affordance_kl_is_the_plans_own_and_realisation_adds_to_it():
+    # the plan is balanced (2 handle, 2 body); the votes are not (3 body, 1 handle)
+    rows = [_row(0, intended_part="handle", affordance_vote="body"), _row(1, intended_part="handle"),
+            _row(2, intended_part="body", affordance_vote="body"), _row(3, intended_part="body",
+                                                                         affordance_vote="body")]
+    m = dataset_metrics(pd.DataFrame(rows), feasible_type_ids=[1], target_parts={"mug": ["handle", "body"]})
+    assert m.kl_affordance_planned == pytest.approx(0.0)
+    assert m.kl_affordance == pytest.approx(0.75 * math.log(1.5) + 0.25 * math.log(0.5))
+    kl, _ = affordance_kl(pd.DataFrame(rows), column="intended_part")
+    assert kl == pytest.approx(0.0)
+
+
 # -- PCA -----------------------------------------------------------------------------------------------------------
 def test_pca_ratio_for_points_on_a_line_and_isotropic_data():
     t = np.linspace(-1, 1, 50)[:, None]
