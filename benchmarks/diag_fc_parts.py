@@ -1,0 +1,141 @@
+"""Where a dataset's grasps sit relative to the object's centre of mass, and how the fc test fails the ones on
+parts far from it. Diagnostic only: the fc protocol's constants stay the benchmark's.
+
+    python benchmarks/diag_fc_parts.py runs/s20-leap15-b8 [--parts teapot_000/spout,mug_000/handle,...] [--n 80]
+        [--seed 0] [--squeeze 1.5,2,3] [--kp 3,10]
+
+Prints (1) fc success by the distance from the wrist to the object's centre of mass (grasp state, object frame),
+per opposition, from the stored verdicts; (2) for a fixed random sample of N failing grasps on the named parts,
+rerun in MuJoCo: how many lose the object while the hand closes (pregrasp -> grasp -> squeeze), within 1 s after
+it without any push, or hold until a push; of those that hold until a push, how many fail the pre-filter and which
+limit and direction the others fail by; then how many of them hold with the squeeze's joint offsets scaled by S
+(`--squeeze`: S times the force), or with every joint K times as stiff at the same force (`--kp`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import glob
+from pathlib import Path
+
+import numpy as np
+
+FAR_PARTS = ("teapot_000/spout,teapot_000/lid,kettle_000/handle,mug_000/handle,pan_000/body,bowl_000/rim,"
+             "screwdriver_000/shaft,hammer_000/claw,hammer_000/head")
+EDGES = (0.0, 0.06, 0.08, 0.10, 0.12, 0.15, np.inf)
+
+
+def _records(run: str):
+    import pyarrow.parquet as pq
+
+    from omnidex_core.dataset.records import GraspRecord
+
+    tables = glob.glob(str(Path(run) / "validation.mujoco.fc" / "*.parquet"))
+    verdict = {r["grasp_id"]: bool(r["success"]) for f in tables
+               for r in pq.read_table(f, columns=["grasp_id", "success"]).to_pylist()}
+    recs = [GraspRecord.from_row(r) for f in sorted(glob.glob(str(Path(run) / "grasps" / "*.parquet")))
+            for r in pq.read_table(f).to_pylist() if r["grasp_id"] in verdict]
+    return recs, verdict
+
+
+def _by_distance(recs, verdict, store) -> None:
+    from omnidex_core.sim.validate import dataset_object
+
+    com = {o: np.asarray(dataset_object(store, o).center_mass) for o in {r.object for r in recs}}
+    d = np.array([np.linalg.norm(np.asarray(r.grasp_qpos[:3]) - com[r.object]) for r in recs])
+    ok = np.array([verdict[r.grasp_id] for r in recs], float)
+    opp = np.array([r.opposition for r in recs])
+    print("fc by wrist distance from the centre of mass (success, grasps):")
+    for o in ("all", "pad", "side", "palm"):
+        sel = np.ones(len(recs), bool) if o == "all" else opp == o
+        cells = []
+        for lo, hi in zip(EDGES[:-1], EDGES[1:]):
+            k = sel & (d >= lo) & (d < hi)
+            label = f"{100 * lo:.0f}-{100 * hi:.0f} cm" if np.isfinite(hi) else f">= {100 * lo:.0f} cm"
+            cells.append(f"{label} {100 * ok[k].mean():.0f} % ({k.sum()})" if k.any() else f"{label} -")
+        print(f"  {o:4s} " + " | ".join(cells))
+
+
+def _scaled(r, s: float):
+    from omnidex_core.sim.types import GraspStates, HandPose
+
+    g, q = np.asarray(r.grasp_qpos), np.asarray(r.squeeze_qpos)
+    st = r.states()
+    return GraspStates(st.pregrasp, st.grasp, HandPose.from_qpos(np.concatenate([q[:7], g[7:] + (q[7:] - g[7:]) * s])
+                                                                   .tolist()))
+
+
+def main() -> None:
+    import torch
+
+    from omnidex_core.dataset.store import DatasetStore
+    from omnidex_core.plugins import registry
+    from omnidex_core.sim import FCProtocol
+    from omnidex_core.sim.backend import PhysicsSettings
+    from omnidex_core.sim.validate import SceneCache, dataset_object
+
+    torch.set_num_threads(1)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("--parts", default=FAR_PARTS, help="object/part pairs whose failing grasps are traced")
+    ap.add_argument("--n", type=int, default=80)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--squeeze", default="1.5,2,3", help="squeeze offset scales")
+    ap.add_argument("--kp", default="3,10", help="joint stiffness scales (same squeeze force)")
+    args = ap.parse_args()
+    store = DatasetStore.open(args.run)
+    recs, verdict = _records(args.run)
+    _by_distance(recs, verdict, store)
+
+    parts = {tuple(p.split("/", 1)) for p in args.parts.split(",") if p.strip()}
+    fail = [r for r in recs if (r.object, r.intended_part) in parts and not verdict[r.grasp_id]]
+    rng = np.random.default_rng(args.seed)
+    fail = [fail[i] for i in sorted(rng.choice(len(fail), min(args.n, len(fail)), replace=False))]
+    proto = FCProtocol()
+    scenes = SceneCache("mujoco", proto.physics, lambda name: dataset_object(store, name))
+    split, held = collections.Counter(), []
+    for r in fail:
+        b, _ = scenes.get(r)
+        start = proto.close(b, r.states())
+        if proto.moved_too_far(start, b.object_pose()):
+            split["lost while closing"] += 1
+            continue
+        b.step(int(round(1.0 / proto.physics.timestep)))
+        if proto.moved_too_far(start, b.object_pose()):
+            split["lost within 1 s, no push"] += 1
+        else:
+            split["held until a push"] += 1
+            held.append(r)
+    print(f"{len(fail)} failing grasps on {len(parts)} parts (seed {args.seed}): {dict(split)}")
+    how = collections.Counter()
+    for r in held:
+        b, scene = scenes.get(r)
+        res = proto.run(b, scene, r.states())
+        if not res.directions:
+            how["pre-filter"] += 1
+            continue
+        d = res.directions[-1]
+        how[("rotation" if d.rotation_deg >= proto.max_rotation_deg else "translation")
+            + f" by {d.time_s:.1f} s"] += 1
+    print(f"  of the {len(held)} held until a push: {dict(how)}")
+    for s in [float(x) for x in args.squeeze.split(",") if x.strip()]:
+        ok = sum(proto.run(*scenes.get(r), _scaled(r, s)).success for r in held)
+        print(f"  squeeze x{s:g}: {ok} of {len(held)} hold")
+    scenes.close()
+    if held and args.kp.strip():
+        hand = registry().shared("hands", held[0].hand)
+        gains = {(g.kp, g.kd) for g in (hand.annotation.gains_for(j) for j in hand.joint_names)}
+        if len(gains) != 1:
+            raise SystemExit(f"--kp: hand {held[0].hand!r} has per-joint gains {sorted(gains)}")
+        (kp, kd), = gains
+        for k in [float(x) for x in args.kp.split(",") if x.strip()]:
+            stiff = FCProtocol(physics_settings=PhysicsSettings(joint_kp=kp * k, joint_kd=kd * k))
+            sc = SceneCache("mujoco", stiff.physics, lambda name: dataset_object(store, name))
+            ok = sum(stiff.run(*sc.get(r), _scaled(r, 1.0 / k)).success for r in held)
+            sc.close()
+            print(f"  joints x{k:g} as stiff, same squeeze force: {ok} of {len(held)} hold")
+
+
+if __name__ == "__main__":
+    main()
