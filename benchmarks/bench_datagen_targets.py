@@ -37,7 +37,7 @@ def main() -> None:
     from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_states, resolve_objects, resolve_types,
                                               sampler_settings)
     from omnidex_core.config import DEVICES, resolve_device
-    from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
+    from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
     torch.set_num_threads(1)
@@ -89,7 +89,7 @@ def main() -> None:
                   f"{args.workers} worker(s), {where}: {run.validated / wall if wall else 0:.2f} validated grasps/s; "
                   f"{run.failed_units} unit(s) failed, {len(run.infeasible or [])} (object, type) pairs infeasible")
     console.print(f"stage seconds (summed over workers; 'plan': the parent's): {json.dumps({k: round(v, 1) for k, v in (run.seconds or {}).items()})}")
-    console.print(format_table({args.hand: m}))
+    console.print(format_table({args.hand: m}, columns=DATASET_COLUMNS))
     if m.sim_mean_self_penetration_mm is not None:
         console.print(f"simulator's penetration at the grasp state (mm, mean/max): hand-object "
                       f"{m.sim_mean_penetration_mm:.2f}/{m.sim_max_penetration_mm:.2f}, hand-hand "

@@ -14,7 +14,7 @@ import argparse
 
 from rich.console import Console
 
-from omnidex_core.datagen.metrics import format_table, metrics_for_dataset
+from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
 
 
 def main() -> None:
@@ -27,7 +27,7 @@ def main() -> None:
     if a.json:
         print(m.model_dump_json(indent=1))
     else:
-        Console(width=120).print(format_table({"pooled": m}))
+        Console(width=120).print(format_table({"pooled": m}, columns=DATASET_COLUMNS))
 
 
 if __name__ == "__main__":

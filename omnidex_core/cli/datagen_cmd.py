@@ -327,8 +327,8 @@ def attach(app: typer.Typer) -> None:
                                                     "ids or names, comma-separated)."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
-        from ..datagen.metrics import (BREAKDOWNS, breakdown, format_breakdown, format_table, load_dataset_tables,
-                                       metrics_for_dataset)
+        from ..datagen.metrics import (BREAKDOWNS, DATASET_COLUMNS, breakdown, format_breakdown, format_table,
+                                       load_dataset_tables, metrics_for_dataset)
 
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
@@ -345,7 +345,7 @@ def attach(app: typer.Typer) -> None:
                 doc["breakdown"] = {"by": by, "groups": [g.model_dump(mode="json") for g in groups]}
             print_json(doc)
             return
-        console.print(format_table({path.name: data}))
+        console.print(format_table({path.name: data}, columns=DATASET_COLUMNS))
         if groups is not None:
             from rich.console import Console
 

@@ -71,6 +71,7 @@ from pydantic import BaseModel, ConfigDict, Field
 __all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
            "type_distribution", "pose_std", "PoseSTD", "average_hausdorff", "ahd_matrix", "ahd_score",
            "affordance_kl", "pca_diversity", "qpos_features", "quat_to_rotvec", "quat_mean", "METRIC_COLUMNS",
+           "DATASET_COLUMNS",
            "contact_maps_from_grasps", "GroupMetrics", "breakdown", "format_breakdown", "BREAKDOWNS",
            "DatasetTables", "load_dataset_tables"]
 
@@ -554,7 +555,6 @@ METRIC_COLUMNS: tuple[tuple[str, str, str, str], ...] = (
     ("STD joint (rad)", "std_joint_rad", "↑", "{:.3f}"),
     ("AHD (cm)", "ahd_cm", "↓", "{:.3f}"),
     ("KL aff", "kl_affordance", "↓", "{:.3f}"),
-    ("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}"),
     ("PCA1/3/5", "pca_cumulative", "↓", ""),
     ("success", "success_rate", "↑", "{:.1%}"),
     ("pen mean/max (mm)", "mean_penetration_mm", "↓", ""),
@@ -576,16 +576,24 @@ def _cell(m: DatasetMetrics, field: str, fmt: str) -> str:
     return "-" if v is None else fmt.format(v)
 
 
-def format_table(rows: Mapping[str, DatasetMetrics], title: str = "Dataset metrics"):
-    """A rich Table with one column per method (label -> metrics) and one row per ``METRIC_COLUMNS`` entry
-    (transposed, so four methods fit a terminal)."""
+#: One dataset's table (``omnidex metrics``): the ablation's columns and the plan's own KL(affordance), which a
+#: method without a plan (the baseline) does not have.
+DATASET_COLUMNS: tuple[tuple[str, str, str, str], ...] = tuple(
+    row for c in METRIC_COLUMNS
+    for row in ((c, ("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}")) if c[1] == "kl_affordance" else (c,)))
+
+
+def format_table(rows: Mapping[str, DatasetMetrics], title: str = "Dataset metrics",
+                 columns: Sequence[tuple[str, str, str, str]] = METRIC_COLUMNS):
+    """A rich Table with one column per method (label -> metrics) and one row per ``columns`` entry (the
+    ablation's ``METRIC_COLUMNS`` by default; transposed, so four methods fit a terminal)."""
     from rich.table import Table
 
     table = Table(title=title)
     table.add_column("metric")
     for label in rows:
         table.add_column(label, justify="right")
-    for header, f, arrow, fmt in METRIC_COLUMNS:
+    for header, f, arrow, fmt in columns:
         table.add_row(f"{header} {arrow}".rstrip(), *(_cell(m, f, fmt) for m in rows.values()))
     return table
 

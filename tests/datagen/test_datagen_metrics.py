@@ -188,6 +188,15 @@ def test_planned_affordance_kl_is_the_plans_own_and_realisation_adds_to_it():
     assert m.kl_affordance == pytest.approx(0.75 * math.log(1.5) + 0.25 * math.log(0.5))
     kl, _ = affordance_kl(pd.DataFrame(rows), column="intended_part")
     assert kl == pytest.approx(0.0)
+    # one dataset's table shows it; the ablation's (methods without a plan) does not
+    from rich.console import Console
+
+    from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table
+    out = Console(width=100, record=True)
+    out.print(format_table({"d": m}, columns=DATASET_COLUMNS))
+    out.print(format_table({"d": m}))
+    text = out.export_text()
+    assert text.count("KL aff planned") == 1 and text.count("KL aff ↓") == 2
 
 
 # -- PCA -----------------------------------------------------------------------------------------------------------
