@@ -68,6 +68,8 @@ def main() -> None:
                     "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
     ap.add_argument("--device", default="cpu", choices=DEVICES, help="where the workers synthesise "
                     "(the stack config's device setting; the simulators run on the CPU)")
+    ap.add_argument("--object-sdf", default="mesh", choices=("mesh", "collision"), help="what the samplers and the "
+                    "optimiser measure the object by (GenerateConfig.object_sdf)")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")
     args = ap.parse_args()
@@ -76,6 +78,7 @@ def main() -> None:
     cfg = GenerateConfig(hand=args.hand, objects=resolve_objects(args.objects), types=resolve_types(args.types,
                          args.hand), per_type=args.per_type, batch=args.batch, seed=args.seed, optim=optim,
                          balance_parts=not args.random_parts, part_plan=args.part_plan, settle=args.settle,
+                         object_sdf=args.object_sdf,
                          sampler=sampler_settings(_items(args.contacts), _items(args.initial)),
                          states=parse_states(_items(args.states)))
     device = resolve_device(args.device)

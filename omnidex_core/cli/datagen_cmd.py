@@ -259,6 +259,9 @@ def attach(app: typer.Typer) -> None:
                                       "planned grasps per part and gives each part the types the sampler predicts "
                                       "to realise it; 'votes' balances the predicted votes; 'count' only the "
                                       "planned grasps."),
+        object_sdf: str = typer.Option("mesh", "--object-sdf", help="What the samplers, optimiser and pregrasp "
+                                       "search measure the object by: 'mesh' or 'collision' (the union of the "
+                                       "convex pieces the simulators collide with)."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
                                                    "NAME=VALUE (repeatable), e.g. --weight vote=0 --weight resist=10 "
                                                    "(fields of datagen.energies.EnergyWeights); OPPOSITION.NAME=VALUE "
@@ -282,6 +285,7 @@ def attach(app: typer.Typer) -> None:
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
         from ..datagen.pipeline import METHODS, PART_PLANS, GenerateConfig
+        from ..objects.asset import SDF_GEOMETRIES
 
         st = state(ctx)
         stack = st.config()
@@ -293,13 +297,15 @@ def attach(app: typer.Typer) -> None:
             raise GenerateError(f"--executor {executor!r} is unknown; choose local or ray")
         if part_plan not in PART_PLANS:
             raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
+        if object_sdf not in SDF_GEOMETRIES:
+            raise GenerateError(f"--object-sdf {object_sdf!r} is unknown; choose from {', '.join(SDF_GEOMETRIES)}")
         sim = stack.sim if sim is None else (None if sim.lower() == "none" else sim)
         if sim is not None:
             st.registry.get("sims", sim)
         cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             part_plan=part_plan,
+                             part_plan=part_plan, object_sdf=object_sdf,
                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
                              sampler=sampler_settings(contacts, initial), states=parse_states(states))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device(), group)

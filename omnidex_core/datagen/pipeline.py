@@ -67,6 +67,11 @@ class GenerateConfig(BaseModel):
         "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
         "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
         "docs/datagen.md, \"Planning by the predicted vote\")")
+    object_sdf: Literal["mesh", "collision"] = Field(
+        "mesh", description="what the samplers, the optimiser and the pregrasp search measure the object by: its mesh, "
+        "or the union of its convex pieces, which the simulators collide with ('collision'; on hollow objects the "
+        "pieces bridge part of the cavity). The semantics and the stored penetration are measured on the mesh "
+        "either way (docs/datagen.md, \"The optimiser on the simulator's geometry\")")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
     states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings over the "
                                    "defaults (datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
@@ -271,13 +276,14 @@ class UnitResult(BaseModel):
 _OBJECTS: dict[tuple[str, str], Any] = {}
 
 
-def _object(dataset: str, name: str):
-    """The dataset's object, loaded once per worker (its SDF grid and convex pieces are memoised on it)."""
+def _object(dataset: str, name: str, sdf_geometry: str = "mesh"):
+    """The dataset's object, loaded once per worker (its SDF grids and convex pieces are memoised on it), whose
+    ``sdf()`` is of ``sdf_geometry`` (``GenerateConfig.object_sdf``)."""
     if (dataset, name) not in _OBJECTS:
         from ..sim.validate import dataset_object
 
         _OBJECTS[(dataset, name)] = dataset_object(DatasetStore.open(dataset), name)
-    return _OBJECTS[(dataset, name)]
+    return _OBJECTS[(dataset, name)].with_sdf_geometry(sdf_geometry)
 
 
 def _check_hint(hand, where: str, model: type, values: dict[str, Any]) -> None:
@@ -406,7 +412,7 @@ def generate_units(dataset: str, cfg: GenerateConfig, units: Sequence[WorkUnit],
         seed = unit_seed(cfg.seed, unit.key)
         rng = np.random.default_rng(seed)
         torch.manual_seed(seed)
-        asset, gtype = _object(dataset, unit.object), get_grasp_type(unit.feix_id)
+        asset, gtype = _object(dataset, unit.object, cfg.object_sdf), get_grasp_type(unit.feix_id)
         timings: dict[str, float] = {}
         try:
             if cfg.method == "omnidex":
@@ -552,7 +558,7 @@ def run_generate(path: str | os.PathLike[str], cfg: GenerateConfig, *, executor:
         folder = store.objects_dir / name
         if not folder.is_dir():
             save_object(find_object(name), folder)
-        assets[name] = load_object(folder)
+        assets[name] = load_object(folder).with_sdf_geometry(cfg.object_sdf)  # the plan's prior samples too
 
     def parts(obj: str, t: int) -> list[str]:
         return feasible_parts(get_grasp_type(t), assets[obj], hand)

@@ -5,6 +5,8 @@
 for object surface samples p_i and hand links L_jk (link j of finger k), d = the signed distance of the point to
 the link's collision geometry (boxes / spheres / cylinders exact, meshes by their convex hulls). A point is
 labelled with its closest link within delta; points farther from every link are unlabelled (-1).
+The map is of the object's mesh whatever geometry the asset's SDF is of (``ObjectAsset.with_sdf_geometry``, a
+job's ``object_sdf``), so datasets generated either way are labelled, and measured, alike.
 
     cmap = contact_map(hand, asset, batch)                      # ContactMap: per-point link / finger labels
     sem = realised_semantics(hand, asset, batch)                # RealisedSemantics per grasp
@@ -122,7 +124,7 @@ def realised_semantics(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatc
         parts.append({names[p]: int(counts[b, p]) for p in range(P) if counts[b, p] > 0})
     votes = affordance_votes(counts, names)
     st = state_from_qpos(hand, qpos, with_surface=True)
-    pen_hand = penetration_hand_into_object(st, asset.sdf(device=hand.device), reduce="max")
+    pen_hand = penetration_hand_into_object(st, asset.sdf(device=hand.device, geometry="mesh"), reduce="max")
     pen_obj = torch.relu(-cm.distance).amax(-1)
     return RealisedSemantics(links, fingers, palms, parts, votes, torch.maximum(pen_hand, pen_obj))
 

@@ -24,7 +24,10 @@ if TYPE_CHECKING:  # pragma: no cover
     from .pointcloud import PartialPointCloud
     from .sdf import SDFGrid
 
-__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample"]
+__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample", "SDF_GEOMETRIES"]
+
+#: What an object's signed-distance grid can be of: its mesh, or the union of its convex pieces (``collision_mesh``).
+SDF_GEOMETRIES = ("mesh", "collision")
 
 
 class PartInfo(BaseModel):
@@ -85,6 +88,7 @@ class ObjectAsset(BaseModel):
     _hash: str | None = PrivateAttr(None)
     _mesh_hash: str | None = PrivateAttr(None)
     _memo: dict = PrivateAttr(default_factory=dict)  # in-process SDF grids and convex pieces
+    _sdf_geometry: str = PrivateAttr("mesh")  # what sdf() is of by default (with_sdf_geometry)
 
     # -- validation ------------------------------------------------------------------------------------------
     @field_validator("vertices", mode="before")
@@ -293,14 +297,53 @@ class ObjectAsset(BaseModel):
 
         return write_obj_pieces(self.convex_pieces(params), out_dir, f"{self.name}_convex")
 
-    def sdf(self, resolution: int = 96, padding: float = 0.02, max_voxel: float = 0.002, device: Any = "cpu"
-            ) -> "SDFGrid":
-        """Signed-distance grid (negative inside), built once per mesh and cached on disk; see ``sdf.SDFGrid``."""
+    def collision_mesh(self, params: "CoacdParams | None" = None) -> "trimesh.Trimesh":
+        """The union of the convex pieces (``convex_pieces``): the surface the simulators collide with, which on
+        hollow or concave objects lies outside the mesh where the pieces bridge a cavity. Watertight (manifold3d
+        boolean union); computed once per process."""
+        import trimesh
+
+        from .convex import CoacdParams
+
+        key = ("collision_mesh", params or CoacdParams())
+        if key not in self._memo:
+            pieces = self.convex_pieces(params)
+            union = pieces[0].copy() if len(pieces) == 1 else trimesh.boolean.union(pieces, engine="manifold")
+            if not union.is_watertight or union.volume <= 0:
+                raise ObjectError(f"{self.name}: the union of its {len(pieces)} convex pieces is not a closed "
+                                  "surface (collision_mesh)")
+            self._memo[key] = union
+        return self._memo[key]
+
+    def with_sdf_geometry(self, geometry: str) -> "ObjectAsset":
+        """This asset whose ``sdf()`` is of ``geometry`` by default: ``"mesh"`` (the object's surface) or
+        ``"collision"`` (``collision_mesh``, what the simulators collide with). Shares this asset's caches."""
+        if geometry not in SDF_GEOMETRIES:
+            raise ObjectError(f"{self.name}: sdf geometry must be one of {SDF_GEOMETRIES}, got {geometry!r}")
+        if geometry == self._sdf_geometry:
+            return self
+        other = self.model_copy()
+        other._sdf_geometry = geometry
+        return other
+
+    @property
+    def sdf_geometry(self) -> str:
+        return self._sdf_geometry
+
+    def sdf(self, resolution: int = 96, padding: float = 0.02, max_voxel: float = 0.002, device: Any = "cpu",
+            geometry: str | None = None) -> "SDFGrid":
+        """Signed-distance grid (negative inside), built once per mesh and cached on disk; see ``sdf.SDFGrid``.
+        ``geometry``: ``"mesh"`` or ``"collision"`` (``collision_mesh``); None = the asset's default
+        (``with_sdf_geometry``; ``"mesh"`` unless set)."""
         from .sdf import SDFGrid
 
-        key = ("sdf", resolution, padding, max_voxel)
+        geometry = geometry or self._sdf_geometry
+        if geometry not in SDF_GEOMETRIES:
+            raise ObjectError(f"{self.name}: sdf geometry must be one of {SDF_GEOMETRIES}, got {geometry!r}")
+        key = ("sdf", resolution, padding, max_voxel, geometry)
         if key not in self._memo:
-            self._memo[key] = SDFGrid.for_asset(self, resolution=resolution, padding=padding, max_voxel=max_voxel)
+            self._memo[key] = SDFGrid.for_asset(self, resolution=resolution, padding=padding, max_voxel=max_voxel,
+                                                geometry=geometry)
         return self._memo[key].to(device)
 
     def partial_point_cloud(self, n_points: int = 2048, n_views: int = 1, **kwargs: Any) -> "PartialPointCloud":

@@ -120,16 +120,24 @@ class SDFGrid:
 
     @classmethod
     def for_asset(cls, asset: "ObjectAsset", resolution: int = 96, padding: float = 0.02,
-                  max_voxel: float = 0.002, cache: bool = True) -> "SDFGrid":
-        """Build (or load from ``<cache_root>/sdf/``) the grid of an object asset."""
-        path = cache_root() / "sdf" / (f"{asset.mesh_hash[:32]}-r{resolution}-p{padding:g}-m{max_voxel:g}"
+                  max_voxel: float = 0.002, cache: bool = True, geometry: str = "mesh") -> "SDFGrid":
+        """Build (or load from ``<cache_root>/sdf/``) the grid of an object asset: of its mesh, or with
+        ``geometry="collision"`` of the union of its convex pieces (``ObjectAsset.collision_mesh``, default
+        decomposition settings)."""
+        if geometry == "collision":
+            from .convex import CoacdParams
+
+            mesh, tag = asset.collision_mesh(), f"-collision-{CoacdParams().key()}"
+        else:
+            mesh, tag = asset.mesh, ""
+        path = cache_root() / "sdf" / (f"{asset.mesh_hash[:32]}{tag}-r{resolution}-p{padding:g}-m{max_voxel:g}"
                                        f"-v{SDF_FORMAT_VERSION}.npz")
         if cache and path.is_file():
             try:
-                return cls.load(path, mesh=asset.mesh)
+                return cls.load(path, mesh=mesh)
             except Exception:  # corrupt entry: rebuild
                 pass
-        grid = cls.build(asset.mesh, resolution, padding, max_voxel, asset.mesh_hash)
+        grid = cls.build(mesh, resolution, padding, max_voxel, asset.mesh_hash + tag)
         if cache:
             grid.save(path)
         return grid

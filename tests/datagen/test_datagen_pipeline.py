@@ -315,9 +315,11 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                               "--weight", "vote=1", "--weight", "resist=2.5", "--weight", "pad.normal=30",
                               "--optim", "vote_start=0.5", "--optim", "vote_local=128", "--contacts", "clear_keep=0.5",
                               "--initial", "spread=2", "--part-plan", "votes", "--states", "pad.squeeze_force=4",
-                              "--states", "squeeze_force=6", "--json"])
+                              "--states", "squeeze_force=6", "--object-sdf", "collision", "--json"])
     assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["grasps"] == 1  # sampled, optimised and finished on the collision geometry
     params = DatasetStore.open(out).manifest.params
+    assert params["object_sdf"] == "collision"
     assert params["sampler"] == {"contacts": {"clear_keep": 0.5}, "initial": {"spread": 2.0}}
     assert params["part_plan"] == "votes"
     assert params["states"] == {"squeeze_force": 6.0, "squeeze_force_by_opposition": {"pad": 4.0}}
@@ -338,6 +340,7 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--initial", "batch=3", ["unknown Tax-DFCSampler setting"]),
                             ("--initial", "spread=0.5", ["--initial", "spread", "greater than or equal"]),
                             ("--part-plan", "best", ["--part-plan", "'best'", "match"]),
+                            ("--object-sdf", "hull", ["--object-sdf", "'hull'", "collision"]),
                             ("--states", "squeeze=1", ["unknown pregrasp / squeeze setting", "squeeze_force"]),
                             ("--states", "pad.backoff=0.01", ["per opposition", "pad.squeeze_force"]),
                             ("--states", "tip.squeeze_force=1", ["per opposition", "pad, side, palm"]),
