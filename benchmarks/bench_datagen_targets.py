@@ -38,6 +38,7 @@ def main() -> None:
                                               sampler_settings)
     from omnidex_core.config import DEVICES, resolve_device
     from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
+    from omnidex_core.objects.asset import SDF_GEOMETRIES
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
 
     torch.set_num_threads(1)
@@ -68,7 +69,7 @@ def main() -> None:
                     "'pad.squeeze_force=4' (as omnidex generate --states; GenerateConfig.states)")
     ap.add_argument("--device", default="cpu", choices=DEVICES, help="where the workers synthesise "
                     "(the stack config's device setting; the simulators run on the CPU)")
-    ap.add_argument("--object-sdf", default="mesh", choices=("mesh", "collision"), help="what the samplers and the "
+    ap.add_argument("--object-sdf", default="mesh", choices=SDF_GEOMETRIES, help="what the samplers and the "
                     "optimiser measure the object by (GenerateConfig.object_sdf)")
     ap.add_argument("--settle", action="store_true", help="physics settle in MuJoCo before validation "
                     "(GenerateConfig.settle, datagen/settle.py)")

@@ -25,6 +25,7 @@ from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validatio
 from ..dataset.store import DatasetStore
 from ..errors import OmniDexError
 from ..executors import run_tasks
+from ..objects.asset import SdfGeometry
 
 __all__ = ["GenerateConfig", "WorkUnit", "plan_units", "generate_unit", "run_generate", "unit_seed", "METHODS"]
 
@@ -67,7 +68,7 @@ class GenerateConfig(BaseModel):
         "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
         "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
         "docs/datagen.md, \"Planning by the predicted vote\")")
-    object_sdf: Literal["mesh", "collision"] = Field(
+    object_sdf: SdfGeometry = Field(
         "mesh", description="what the samplers, the optimiser and the pregrasp search measure the object by: its mesh, "
         "or the union of its convex pieces, which the simulators collide with ('collision'; on hollow objects the "
         "pieces bridge part of the cavity). The semantics and the stored penetration are measured on the mesh "

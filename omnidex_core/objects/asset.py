@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
@@ -24,10 +24,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from .pointcloud import PartialPointCloud
     from .sdf import SDFGrid
 
-__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample", "SDF_GEOMETRIES"]
+__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample", "SdfGeometry", "SDF_GEOMETRIES"]
 
-#: What an object's signed-distance grid can be of: its mesh, or the union of its convex pieces (``collision_mesh``).
-SDF_GEOMETRIES = ("mesh", "collision")
+#: What an object's signed-distance grid can be of: its mesh, or the union of its convex pieces
+#: (``ObjectAsset.collision_mesh``).
+SdfGeometry = Literal["mesh", "collision"]
+SDF_GEOMETRIES: tuple[str, ...] = get_args(SdfGeometry)
 
 
 class PartInfo(BaseModel):
