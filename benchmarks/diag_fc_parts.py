@@ -16,27 +16,14 @@ from __future__ import annotations
 
 import argparse
 import collections
-import glob
-from pathlib import Path
 
 import numpy as np
+
+from diag_fc_pinch import load_records, squeeze_scaled, uniform_gains  # this folder is on sys.path as a script
 
 FAR_PARTS = ("teapot_000/spout,teapot_000/lid,kettle_000/handle,mug_000/handle,pan_000/body,bowl_000/rim,"
              "screwdriver_000/shaft,hammer_000/claw,hammer_000/head")
 EDGES = (0.0, 0.06, 0.08, 0.10, 0.12, 0.15, np.inf)
-
-
-def _records(run: str):
-    import pyarrow.parquet as pq
-
-    from omnidex_core.dataset.records import GraspRecord
-
-    tables = glob.glob(str(Path(run) / "validation.mujoco.fc" / "*.parquet"))
-    verdict = {r["grasp_id"]: bool(r["success"]) for f in tables
-               for r in pq.read_table(f, columns=["grasp_id", "success"]).to_pylist()}
-    recs = [GraspRecord.from_row(r) for f in sorted(glob.glob(str(Path(run) / "grasps" / "*.parquet")))
-            for r in pq.read_table(f).to_pylist() if r["grasp_id"] in verdict]
-    return recs, verdict
 
 
 def _by_distance(recs, verdict, store) -> None:
@@ -57,20 +44,10 @@ def _by_distance(recs, verdict, store) -> None:
         print(f"  {o:4s} " + " | ".join(cells))
 
 
-def _scaled(r, s: float):
-    from omnidex_core.sim.types import GraspStates, HandPose
-
-    g, q = np.asarray(r.grasp_qpos), np.asarray(r.squeeze_qpos)
-    st = r.states()
-    return GraspStates(st.pregrasp, st.grasp, HandPose.from_qpos(np.concatenate([q[:7], g[7:] + (q[7:] - g[7:]) * s])
-                                                                   .tolist()))
-
-
 def main() -> None:
     import torch
 
     from omnidex_core.dataset.store import DatasetStore
-    from omnidex_core.plugins import registry
     from omnidex_core.sim import FCProtocol
     from omnidex_core.sim.backend import PhysicsSettings
     from omnidex_core.sim.validate import SceneCache, dataset_object
@@ -85,7 +62,7 @@ def main() -> None:
     ap.add_argument("--kp", default="3,10", help="joint stiffness scales (same squeeze force)")
     args = ap.parse_args()
     store = DatasetStore.open(args.run)
-    recs, verdict = _records(args.run)
+    recs, verdict = load_records(args.run)
     _by_distance(recs, verdict, store)
 
     parts = {tuple(p.split("/", 1)) for p in args.parts.split(",") if p.strip()}
@@ -120,19 +97,15 @@ def main() -> None:
             + f" by {d.time_s:.1f} s"] += 1
     print(f"  of the {len(held)} held until a push: {dict(how)}")
     for s in [float(x) for x in args.squeeze.split(",") if x.strip()]:
-        ok = sum(proto.run(*scenes.get(r), _scaled(r, s)).success for r in held)
+        ok = sum(proto.run(*scenes.get(r), squeeze_scaled(r, s)).success for r in held)
         print(f"  squeeze x{s:g}: {ok} of {len(held)} hold")
     scenes.close()
     if held and args.kp.strip():
-        hand = registry().shared("hands", held[0].hand)
-        gains = {(g.kp, g.kd) for g in (hand.annotation.gains_for(j) for j in hand.joint_names)}
-        if len(gains) != 1:
-            raise SystemExit(f"--kp: hand {held[0].hand!r} has per-joint gains {sorted(gains)}")
-        (kp, kd), = gains
+        kp, kd = uniform_gains(held[0].hand)
         for k in [float(x) for x in args.kp.split(",") if x.strip()]:
             stiff = FCProtocol(physics_settings=PhysicsSettings(joint_kp=kp * k, joint_kd=kd * k))
             sc = SceneCache("mujoco", stiff.physics, lambda name: dataset_object(store, name))
-            ok = sum(stiff.run(*sc.get(r), _scaled(r, 1.0 / k)).success for r in held)
+            ok = sum(stiff.run(*sc.get(r), squeeze_scaled(r, 1.0 / k)).success for r in held)
             sc.close()
             print(f"  joints x{k:g} as stiff, same squeeze force: {ok} of {len(held)} hold")
 

@@ -25,17 +25,23 @@ from pathlib import Path
 import numpy as np
 
 
-def _sample(run: str, types: set[int], n: int, seed: int):
+def load_records(run: str, keep=lambda row: True):
+    """The dataset's grasp records (those the row filter keeps and that have a stored MuJoCo fc verdict) and the
+    verdicts by grasp id."""
     import pyarrow.parquet as pq
 
     from omnidex_core.dataset.records import GraspRecord
 
-    verdict = {}
-    for f in glob.glob(str(Path(run) / "validation.mujoco.fc" / "*.parquet")):
-        for r in pq.read_table(f).to_pylist():
-            verdict[r["grasp_id"]] = bool(r["success"])
+    verdict = {r["grasp_id"]: bool(r["success"])
+               for f in glob.glob(str(Path(run) / "validation.mujoco.fc" / "*.parquet"))
+               for r in pq.read_table(f, columns=["grasp_id", "success"]).to_pylist()}
     recs = [GraspRecord.from_row(r) for f in sorted(glob.glob(str(Path(run) / "grasps" / "*.parquet")))
-            for r in pq.read_table(f).to_pylist() if r["feix_id"] in types and r["grasp_id"] in verdict]
+            for r in pq.read_table(f).to_pylist() if r["grasp_id"] in verdict and keep(r)]
+    return recs, verdict
+
+
+def _sample(run: str, types: set[int], n: int, seed: int):
+    recs, verdict = load_records(run, lambda row: row["feix_id"] in types)
     fail = [r for r in recs if not verdict[r.grasp_id]]
     hold = [r for r in recs if verdict[r.grasp_id]]
     rng = np.random.default_rng(seed)
@@ -63,15 +69,29 @@ def _holds(run: str, groups, protocol, states_of=lambda r: r.states()) -> list[i
         scenes.close()
 
 
-def _stiffer(scale: float):
+def squeeze_scaled(r, scale: float):
+    """A grasp record's states with the squeeze's joint offsets from the grasp times ``scale`` (the wrist as
+    stored)."""
     from omnidex_core.sim.types import GraspStates, HandPose
 
-    def states(r):
-        g, s = np.asarray(r.grasp_qpos), np.asarray(r.squeeze_qpos)
-        sq = np.concatenate([s[:7], g[7:] + (s[7:] - g[7:]) / scale])
-        st = r.states()
-        return GraspStates(st.pregrasp, st.grasp, HandPose.from_qpos(sq.tolist()))
-    return states
+    g, s = np.asarray(r.grasp_qpos), np.asarray(r.squeeze_qpos)
+    st = r.states()
+    return GraspStates(st.pregrasp, st.grasp, HandPose.from_qpos(np.concatenate([s[:7], g[7:] + (s[7:] - g[7:])
+                                                                                 * scale]).tolist()))
+
+
+def uniform_gains(hand_name: str) -> tuple[float, float]:
+    """The hand's one (kp, kd) for every joint; exits naming the hand when its joints' gains differ (the stiffness
+    override, PhysicsSettings.joint_kp, sets one value for every joint)."""
+    from omnidex_core.plugins import registry
+
+    hand = registry().shared("hands", hand_name)
+    gains = {(g.kp, g.kd) for g in (hand.annotation.gains_for(j) for j in hand.joint_names)}
+    if len(gains) != 1:
+        raise SystemExit(f"--kp: hand {hand_name!r} has per-joint gains {sorted(gains)}; the override "
+                         "(PhysicsSettings.joint_kp) sets one value for every joint")
+    (kp, kd), = gains
+    return kp, kd
 
 
 def _trace(run: str, groups, protocol) -> None:
@@ -130,17 +150,11 @@ def main() -> None:
     print(f"the protocol: failing {fails}/{n} hold, holding {holds}/{n}")
     scales = [float(x) for x in args.kp.split(",") if x.strip()]
     if scales:
-        from omnidex_core.plugins import registry
-
-        hand = registry().shared("hands", groups[0][0].hand)
-        gains = {(g.kp, g.kd) for g in (hand.annotation.gains_for(j) for j in hand.joint_names)}
-        if len(gains) != 1:
-            raise SystemExit(f"--kp: hand {groups[0][0].hand!r} has per-joint gains {sorted(gains)}; the override "
-                             "(PhysicsSettings.joint_kp) sets one value for every joint")
-        (kp, kd), = gains
+        kp, kd = uniform_gains(groups[0][0].hand)
     for s in scales:
         settings = PhysicsSettings(joint_kp=kp * s, joint_kd=kd * s)
-        fails, holds = _holds(args.run, groups, FCProtocol(physics_settings=settings), _stiffer(s))
+        fails, holds = _holds(args.run, groups, FCProtocol(physics_settings=settings),
+                              lambda r, s=s: squeeze_scaled(r, 1.0 / s))
         print(f"joints x{s:g} as stiff, same squeeze force: failing {fails}/{n} hold, holding {holds}/{n}")
     for pair in [p for p in args.friction.split(",") if p.strip()]:
         t, r = (float(v) for v in pair.split(":"))

@@ -578,9 +578,10 @@ def _cell(m: DatasetMetrics, field: str, fmt: str) -> str:
 
 #: One dataset's table (``omnidex metrics``): the ablation's columns and the plan's own KL(affordance), which a
 #: method without a plan (the baseline) does not have.
-DATASET_COLUMNS: tuple[tuple[str, str, str, str], ...] = tuple(
-    row for c in METRIC_COLUMNS
-    for row in ((c, ("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}")) if c[1] == "kl_affordance" else (c,)))
+_AFTER_KL_AFF = [f for _, f, _, _ in METRIC_COLUMNS].index("kl_affordance") + 1
+DATASET_COLUMNS: tuple[tuple[str, str, str, str], ...] = (
+    METRIC_COLUMNS[:_AFTER_KL_AFF] + (("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}"),)
+    + METRIC_COLUMNS[_AFTER_KL_AFF:])
 
 
 def format_table(rows: Mapping[str, DatasetMetrics], title: str = "Dataset metrics",

@@ -24,12 +24,19 @@ if TYPE_CHECKING:  # pragma: no cover
     from .pointcloud import PartialPointCloud
     from .sdf import SDFGrid
 
-__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample", "SdfGeometry", "SDF_GEOMETRIES"]
+__all__ = ["PartInfo", "ObjectAsset", "SurfaceSample", "SdfGeometry", "SDF_GEOMETRIES", "check_sdf_geometry"]
 
 #: What an object's signed-distance grid can be of: its mesh, or the union of its convex pieces
 #: (``ObjectAsset.collision_mesh``).
 SdfGeometry = Literal["mesh", "collision"]
 SDF_GEOMETRIES: tuple[str, ...] = get_args(SdfGeometry)
+
+
+def check_sdf_geometry(geometry: str, name: str) -> str:
+    """``geometry`` if it is one of :data:`SDF_GEOMETRIES`, else an ``ObjectError`` naming the object."""
+    if geometry not in SDF_GEOMETRIES:
+        raise ObjectError(f"{name}: sdf geometry must be one of {SDF_GEOMETRIES}, got {geometry!r}")
+    return geometry
 
 
 class PartInfo(BaseModel):
@@ -319,14 +326,17 @@ class ObjectAsset(BaseModel):
 
     def with_sdf_geometry(self, geometry: str) -> "ObjectAsset":
         """This asset whose ``sdf()`` is of ``geometry`` by default: ``"mesh"`` (the object's surface) or
-        ``"collision"`` (``collision_mesh``, what the simulators collide with). Shares this asset's caches."""
-        if geometry not in SDF_GEOMETRIES:
-            raise ObjectError(f"{self.name}: sdf geometry must be one of {SDF_GEOMETRIES}, got {geometry!r}")
-        if geometry == self._sdf_geometry:
+        ``"collision"`` (``collision_mesh``, what the simulators collide with). Made once per asset and geometry;
+        it shares this asset's caches, trimesh and hashes."""
+        if check_sdf_geometry(geometry, self.name) == self._sdf_geometry:
             return self
-        other = self.model_copy()
-        other._sdf_geometry = geometry
-        return other
+        key = ("with_sdf_geometry", geometry)
+        if key not in self._memo:
+            _ = self.mesh, self.content_hash  # built here, so the copy holds these objects, not its own
+            other = self.model_copy()
+            other._sdf_geometry = geometry
+            self._memo[key] = other
+        return self._memo[key]
 
     @property
     def sdf_geometry(self) -> str:
@@ -339,9 +349,7 @@ class ObjectAsset(BaseModel):
         (``with_sdf_geometry``; ``"mesh"`` unless set)."""
         from .sdf import SDFGrid
 
-        geometry = geometry or self._sdf_geometry
-        if geometry not in SDF_GEOMETRIES:
-            raise ObjectError(f"{self.name}: sdf geometry must be one of {SDF_GEOMETRIES}, got {geometry!r}")
+        geometry = check_sdf_geometry(geometry or self._sdf_geometry, self.name)
         key = ("sdf", resolution, padding, max_voxel, geometry)
         if key not in self._memo:
             self._memo[key] = SDFGrid.for_asset(self, resolution=resolution, padding=padding, max_voxel=max_voxel,

@@ -124,7 +124,9 @@ class SDFGrid:
         """Build (or load from ``<cache_root>/sdf/``) the grid of an object asset: of its mesh, or with
         ``geometry="collision"`` of the union of its convex pieces (``ObjectAsset.collision_mesh``, default
         decomposition settings)."""
-        if geometry == "collision":
+        from .asset import check_sdf_geometry
+
+        if check_sdf_geometry(geometry, asset.name) == "collision":
             from .convex import CoacdParams
 
             mesh, tag = asset.collision_mesh(), f"-collision-{CoacdParams().key()}"

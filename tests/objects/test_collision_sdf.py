@@ -40,6 +40,8 @@ def test_collision_sdf_sees_the_bridged_notch_and_the_default_stays_the_mesh(mak
     mesh_sdf = asset.sdf(resolution=32)
     coll = asset.with_sdf_geometry("collision")
     assert coll.sdf_geometry == "collision" and asset.sdf_geometry == "mesh"
+    # one copy per geometry, sharing the trimesh (a job asks for it once per unit)
+    assert asset.with_sdf_geometry("collision") is coll and coll.mesh is asset.mesh
     coll_sdf = coll.sdf(resolution=32)
     assert float(mesh_sdf.distance(notch)) > 0.005  # the handle's underside is 1.75 cm above the floor
     assert float(coll_sdf.distance(notch)) < -0.003
