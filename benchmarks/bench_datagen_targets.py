@@ -38,8 +38,8 @@ def main() -> None:
                                               sampler_settings)
     from omnidex_core.config import DEVICES, resolve_device
     from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
-    from omnidex_core.objects.asset import SDF_GEOMETRIES
     from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
+    from omnidex_core.objects.asset import SDF_GEOMETRIES
 
     torch.set_num_threads(1)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
