@@ -120,7 +120,8 @@ class SimBackend(ABC):
 
     @abstractmethod
     def contacts(self, margin: float = 0.0) -> list[Contact]:
-        """Hand contacts (with the object or other hand links) with distance below ``margin``."""
+        """Hand contacts (with the object or other hand links) with distance below ``margin``; with
+        ``margin > 0``, one per hand link within ``margin`` of the object (its nearest point, object only)."""
 
     @abstractmethod
     def joint_positions(self) -> np.ndarray:

@@ -113,8 +113,13 @@ def test_penetration_and_contacts_agree_across_simulators(sim, leap, power_grasp
         assert backend.penetration().hand_object == pytest.approx(reference, abs=0.0003)
         backend.reset(power_grasp.grasp)
         assert backend.penetration().hand_object < 0.0003
-        near = {c.hand_link for c in backend.contacts(0.002) if c.other == "object"}
-        assert {"fingertip", "fingertip_2", "fingertip_3"} <= near and any(n.startswith("thumb") for n in near)
+        near = [c for c in backend.contacts(0.002) if c.other == "object"]
+        links = [c.hand_link for c in near]
+        assert len(links) == len(set(links)), "contacts(margin) gives one entry per hand link"
+        assert {"fingertip", "fingertip_2", "fingertip_3"} <= set(links) and any(n.startswith("thumb") for n in links)
+        # each entry is the link's nearest point: none of the link's geometry is closer than the reported distance
+        far = {c.hand_link: c.distance for c in backend.contacts(0.02) if c.other == "object"}
+        assert all(far[c.hand_link] == pytest.approx(c.distance, abs=1e-6) for c in near)
         backend.reset(HandPose(power_grasp.grasp.wrist_pos + [0, 0, 0.3], [1, 0, 0, 0], leap.pose("open").numpy()))
         assert backend.penetration().hand_object == 0.0 and backend.contacts(0.002) == []
 

@@ -212,15 +212,14 @@ class MujocoBackend(SimBackend):
                 out.append(Contact(self._link_name(b1), other, np.array(c.pos), float(c.dist)))
             return out
         fromto = np.zeros(6)
+        best: dict[str, tuple[float, np.ndarray]] = {}  # per hand link, the nearest of its geoms (as the others)
         for g in self._hand_geoms:
-            best = margin
+            link = self._link_name(self._geom_body[g])
             for o in self._obj_geoms:
                 dist = mujoco.mj_geomDistance(m, d, int(g), int(o), margin, fromto)
-                if dist < best:
-                    best, pos = dist, fromto[:3].copy()
-            if best < margin:
-                out.append(Contact(self._link_name(self._geom_body[g]), "object", pos, float(best)))
-        return out
+                if dist < margin and (link not in best or dist < best[link][0]):
+                    best[link] = (dist, fromto[:3].copy())
+        return [Contact(link, "object", pos, float(dist)) for link, (dist, pos) in best.items()]
 
     def close(self) -> None:
         self.model = self.data = None
