@@ -331,6 +331,9 @@ def attach(app: typer.Typer) -> None:
                                                       "(comma-separated)."),
                 types: Optional[str] = typer.Option(None, "--types", help="Only these grasp types' grasps (Feix "
                                                     "ids or names, comma-separated)."),
+                parts: Optional[str] = typer.Option(None, "--parts", help="Only the grasps planned on these parts "
+                                                    "(object/part, or a part name for that part of every object; "
+                                                    "comma-separated)."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
         from ..datagen.metrics import (BREAKDOWNS, DATASET_COLUMNS, breakdown, format_breakdown, format_table,
@@ -339,10 +342,10 @@ def attach(app: typer.Typer) -> None:
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
         tables = load_dataset_tables(path)  # read once for the metrics and the breakdown
-        if objects is not None or types is not None:
-            tables = tables.subset(
-                objects=None if objects is None else [o.strip() for o in objects.split(",") if o.strip()],
-                types=None if types is None else resolve_types(types, tables.hand))
+        if objects is not None or types is not None or parts is not None:
+            names = (lambda text: None if text is None else [x.strip() for x in text.split(",") if x.strip()])
+            tables = tables.subset(objects=names(objects), parts=names(parts),
+                                   types=None if types is None else resolve_types(types, tables.hand))
         data = metrics_for_dataset(path, tables=tables)
         groups = breakdown(tables.grasps, tables.validation, by) if by else None
         if json_:

@@ -619,19 +619,30 @@ class DatasetTables:
     targets: dict[str, list[str]]
     hand: str
 
-    def subset(self, objects: Sequence[str] | None = None, types: Sequence[int] | None = None) -> "DatasetTables":
-        """The tables of the grasps of ``objects`` and / or grasp ``types`` (Feix ids) only, measured as a dataset
-        of their own (e.g. one object's KL(affordance), or the four-fingertip types' success per object). An object
-        or type the dataset has no grasps of is an error naming the ones it has."""
+    def subset(self, objects: Sequence[str] | None = None, types: Sequence[int] | None = None,
+               parts: Sequence[str] | None = None) -> "DatasetTables":
+        """The tables of the grasps of ``objects``, grasp ``types`` (Feix ids) and / or intended ``parts`` only,
+        measured as a dataset of their own (e.g. one object's KL(affordance), or the four-fingertip types' success
+        on the objects' bodies). A part is ``"object/part"`` or a part name, which means that part of every object
+        that has one. An object, type or part the dataset has no grasps of is an error naming the ones it has."""
         from ..errors import DatasetError
 
         g = self.grasps
         keep = np.ones(len(g), dtype=bool)
-        for what, wanted, have in (("object", objects, g["object"]), ("grasp type", types, g["feix_id"])):
+        planned = g["object"].astype(str) + "/" + g["intended_part"].astype(str)
+        for what, wanted, have in (("object", objects, g["object"]), ("grasp type", types, g["feix_id"]),
+                                   ("intended part", parts, planned)):
             if wanted is None:
                 continue
             present = sorted(set(have.tolist()))
-            missing = [w for w in wanted if w not in present]
+            if what == "intended part":  # a bare part name stands for that part of every object
+                by_name = {}
+                for op in present:
+                    by_name.setdefault(op.split("/", 1)[1], []).append(op)
+                missing = [w for w in wanted if w not in present and w not in by_name]
+                wanted = sorted({op for w in wanted for op in ([w] if w in present else by_name.get(w, []))})
+            else:
+                missing = [w for w in wanted if w not in present]
             if missing:
                 raise DatasetError(f"the dataset has no grasps of {what} {', '.join(map(str, missing))}; it has "
                                    f"{', '.join(map(str, present))}")

@@ -185,6 +185,30 @@ def test_metrics_of_some_objects_or_types_only(generated):
     assert absent.exit_code == 2 and "grasp type 9" in absent.stderr and "12, 27" in absent.stderr
 
 
+def test_metrics_of_the_grasps_planned_on_some_parts_only(generated):
+    out, run = generated
+    by_part = json.loads(runner.invoke(app, ["metrics", str(out), "--by", "part", "--json"]).stdout)
+    groups = {g["group"]: g for g in by_part["breakdown"]["groups"]}
+    assert len(groups) == 2, groups  # the box's body and lid both planned
+    for name, group in groups.items():
+        part = name.split("/", 1)[1]
+        for arg in (name, part):  # object/part, or the part name of every object
+            res = runner.invoke(app, ["metrics", str(out), "--parts", arg, "--json"])
+            assert res.exit_code == 0, res.output
+            only = json.loads(res.stdout)["metrics"]
+            assert only["n_grasps"] == group["n_grasps"] > 0
+            assert only["success_rate"] == pytest.approx(group["success_rate"])
+            assert only["affordance_match_rate"] == pytest.approx(group["affordance_match_rate"])
+    both = json.loads(runner.invoke(app, ["metrics", str(out), "--parts", ",".join(groups), "--json"]).stdout)
+    assert both["metrics"]["n_grasps"] == run.grasps
+    by_type = json.loads(runner.invoke(app, ["metrics", str(out), "--types", "27", "--json"]).stdout)["metrics"]
+    mixed = json.loads(runner.invoke(app, ["metrics", str(out), "--parts", "body,lid", "--types", "27",
+                                          "--json"]).stdout)["metrics"]
+    assert mixed["n_grasps"] == by_type["n_grasps"] < run.grasps  # both filters apply
+    bad = runner.invoke(app, ["metrics", str(out), "--parts", "handle"])
+    assert bad.exit_code == 2 and "intended part handle" in bad.stderr and f"{OBJECT}/lid" in bad.stderr
+
+
 def test_resume_of_a_dataset_whose_manifest_predates_a_job_field(generated, tmp_path):
     # a dataset written before GenerateConfig.states existed (no such key in its manifest) resumes at the default
     import shutil
