@@ -104,9 +104,8 @@ class EnergyWeights(BaseModel):
     vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
     vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
     vote_margin: float = Field(20.0, ge=0, description="samples the target part must lead by in the soft count "
-                               "(20 since session 22, 4 before: the soft count and the realised vote's hard one "
-                               "differ by a few samples where a fingertip lies along a part's border; "
-                               "docs/datagen.md, 'The vote's lead')")
+                               "(the soft count and the realised vote's hard one differ by a few samples where a "
+                               "fingertip lies along a part's border; docs/datagen.md, 'The vote's lead')")
     vote_hold_designated: bool = Field(True, description="the vote term does not push the designated links off "
                                        "the other parts (energies.vote_margin)")
     vote_hold_palm: bool = Field(True, description="with vote_hold_designated: the palm link, where designated, "

@@ -629,20 +629,18 @@ class DatasetTables:
 
         g = self.grasps
         keep = np.ones(len(g), dtype=bool)
-        planned = g["object"].astype(str) + "/" + g["intended_part"].astype(str)
+        planned = None
+        if parts is not None:  # "object/part" keys; a bare part name stands for that part of every object
+            planned = g["object"].astype(str) + "/" + g["intended_part"].astype(str)
+            have = set(planned)
+            parts = [k for w in parts
+                     for k in ([w] if w in have else sorted(k for k in have if k.split("/", 1)[1] == w) or [w])]
         for what, wanted, have in (("object", objects, g["object"]), ("grasp type", types, g["feix_id"]),
                                    ("intended part", parts, planned)):
             if wanted is None:
                 continue
             present = sorted(set(have.tolist()))
-            if what == "intended part":  # a bare part name stands for that part of every object
-                by_name = {}
-                for op in present:
-                    by_name.setdefault(op.split("/", 1)[1], []).append(op)
-                missing = [w for w in wanted if w not in present and w not in by_name]
-                wanted = sorted({op for w in wanted for op in ([w] if w in present else by_name.get(w, []))})
-            else:
-                missing = [w for w in wanted if w not in present]
+            missing = [w for w in wanted if w not in present]
             if missing:
                 raise DatasetError(f"the dataset has no grasps of {what} {', '.join(map(str, missing))}; it has "
                                    f"{', '.join(map(str, present))}")
