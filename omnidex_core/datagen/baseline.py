@@ -52,10 +52,11 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .configuration import DataGenError
-from .energies import (DexGraspNetWeights, dexgraspnet_energy, object_sdf, penetration_hand_into_object,
+from .energies import (dexgraspnet_energy, object_sdf, penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index)
 from .initial import farthest_points
 from .optimize import ObjectGeometry, object_geometry
+from .settings import BaselineConfig
 from .types import GraspConfiguration, InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -65,39 +66,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["BaselineConfig", "AblationSpec", "METHOD_SPECS", "dexgraspnet_init", "anneal", "metropolis_accept",
            "run_baseline", "run_ablation", "PartTarget", "part_target", "AnnealTrace", "whole_object_view",
            "WHOLE_OBJECT"]
-
-
-class BaselineConfig(BaseModel):
-    """DexGraspNet-style synthesis settings (defaults = the published constants where they exist)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    steps: int = Field(6000, ge=0)
-    n_contacts: int = Field(4, ge=1)
-    switch_prob: float = Field(0.5, ge=0, le=1)
-    step_size: float = Field(0.005, gt=0)
-    step_decay: float = Field(0.95, gt=0, le=1)
-    step_period: int = Field(50, ge=1)
-    temperature: float = Field(18.0, ge=0)
-    temperature_decay: float = Field(0.95, gt=0, le=1)
-    temperature_period: int = Field(30, ge=1)
-    rms_decay: float = Field(0.02, ge=0, lt=1, description="weight of the old mean square gradient")
-    weights: DexGraspNetWeights = Field(default_factory=DexGraspNetWeights)
-    # initialisation
-    hull_inflate: float = Field(0.03, ge=0, description="m the convex hull is inflated by")
-    hull_oversample: int = Field(50, ge=1)
-    back_off: tuple[float, float] = Field((0.0, 0.02), description="m, palm centre behind the hull point")
-    deviate_deg: float = Field(30.0, ge=0, le=90)
-    init_pose: str = "open"
-    joint_jitter: float = Field(0.1, ge=0, description="sigma as a fraction of each joint's range")
-    # geometry
-    n_object_points: int = Field(256, ge=1, description="object surface samples for E_pen")
-    n_part_points: int = Field(512, ge=1, description="part surface samples for affordance contacts")
-    sdf_resolution: int = Field(96, ge=8)
-    # what moves / which contact candidates ("auto": designated regions + active joints from a tax_dfc init)
-    contact_pool: Literal["auto", "all", "init_regions"] = "auto"
-    move_joints: Literal["auto", "all", "active"] = "auto"
-    seed: int = Field(0, description="seed of the object / part surface samples (poses come from the rng)")
 
 
 class AblationSpec(BaseModel):

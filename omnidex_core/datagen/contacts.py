@@ -40,10 +40,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
-from pydantic import BaseModel, ConfigDict, Field
 
 from .configuration import DataGenError
 from .dfc import dfc_energy
+from .settings import ContactSamplerConfig
 from .types import GraspConfiguration, PrimaryContacts
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -55,29 +55,6 @@ __all__ = ["ContactSamplerConfig", "sample_primary_contacts", "NoContactsError",
 
 class NoContactsError(DataGenError):
     """No pair of opposing contacts with an admissible separation exists on the target part."""
-
-
-class ContactSamplerConfig(BaseModel):
-    """Knobs of the AC-Sampler (all optional keyword arguments of :func:`sample_primary_contacts`)."""
-
-    model_config = ConfigDict(extra="forbid")
-    oversample: int = Field(8, ge=1)
-    dfc_threshold: float = Field(0.1, gt=0)
-    max_rounds: int = Field(4, ge=1)
-    cone_deg: float = Field(15.0, ge=0, le=80)
-    com_aim: float = Field(0.5, ge=0, le=1)
-    com_cone_deg: float = Field(35.0, ge=0, le=89)
-    com_keep: float = Field(0.25, gt=0, le=1)
-    min_rays: int = Field(256, ge=1)
-    exposure_m: float = Field(0.025, ge=0)
-    clear_keep: float = Field(0.5, gt=0, le=1, description="pad and side opposition: fraction of the valid pairs, "
-                              "farthest from the object's other parts, kept for the centre-of-mass ranking (1: no "
-                              "preference)")
-    clear_keep_palm: float = Field(1.0, gt=0, le=1, description="the same for palm opposition")
-    edge_clear_m: float = Field(0.004, ge=0, description="pad and side opposition: valid pairs whose contacts both "
-                                "lie at least this far from the object's sharp convex edges "
-                                "(ObjectAsset.crease_points) are kept, the others dropped while at least n remain "
-                                "(0: no preference; palm types keep every pair, a wrap holds a box by its edges)")
 
 
 def _tilted(d: np.ndarray, max_angle: float, rng: np.random.Generator) -> np.ndarray:

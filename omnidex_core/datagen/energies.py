@@ -33,10 +33,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Mapping, NamedTuple, Sequence
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel
 from torch import Tensor
 
 from .dfc import dfc_energy
+from .settings import DexGraspNetWeights, EnergyWeights
 from .wrench import DISTURBANCES, cone_balanced_forces, disturbance_forces, push_residual, wrench_residual
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -51,97 +52,6 @@ __all__ = ["EnergyWeights", "DexGraspNetWeights", "RegionContacts", "AlignmentTe
            "disturbance_resistance", "designated_links", "vote_margin", "vote_held_links", "palm_touch",
            "finger_touch", "finger_candidates", "finger_gaps",
            "nearest_by_spheres"]
-
-
-class EnergyWeights(BaseModel):
-    """Weights of the OmniDex grasp energy; 0 switches a term off (it is then not computed)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    align: float = Field(100.0, ge=0, description="sum_k |c_k - t_k| (m)")
-    touch: float = Field(300.0, ge=0, description="sum_k |sdf(c_k)| (m)")
-    normal: float = Field(0.5, ge=0, description="sum_k (1 + n_hand . n_obj) / 2")
-    dfc: float = Field(1.0, ge=0, description="||G c||^2 of the region contacts")
-    wrench: float = Field(30.0, ge=0, description="relative net wrench of the region contacts' best equilibrium "
-                          "forces inside friction cones (wrench.py), in [0, 1]")
-    wrench_mu: float = Field(0.5, ge=0, description="friction coefficient of the wrench term's cones")
-    resist: float = Field(0.0, ge=0, description="mean over the fc protocol's six 1 N pushes at the centre of "
-                          "mass of how much of each the region contacts cannot cancel inside their friction "
-                          "cones (wrench.disturbance_forces), in [0, 1] (0 / 10 / 30 / 100: fc success 58.5 / "
-                          "62 / 66 / 57.5 %, affordance match 75 / 72.5 / 69.5 / 63.5 %, fingers match 90 / "
-                          "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the "
-                          "README's 15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of "
-                          "affordance match and 24 % less throughput; docs/datagen.md)")
-    edge: float = Field(300.0, ge=0, description="pad and side types only: sum over the designated links touching the "
-                        "object (within 2 mm) of relu(edge_radius - distance from the link's point nearest the "
-                        "object to the object's convex creases) (m), so precision contacts stay off sharp edges, "
-                        "where the contact normal is undefined (energies.edge_contact; a wrap holds a box by its "
-                        "edges, so palm types are left out). Session 11, with the AC-Sampler's edge_clear_m, on the "
-                        "README's 15-object LEAP run: side types' fc 21.2 -> 24.7 %, pad 34.8 -> 36.0 %; on palm "
-                        "types it cost 4 points in a 5-object run (docs/datagen.md)")
-    edge_radius: float = Field(0.004, gt=0, description="m, the edge term's clearance from a crease")
-    pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
-    pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
-    spen: float = Field(300.0, ge=0, description="hand self-penetration, sphere overlap sum (m)")
-    spen_surface: float = Field(0.0, ge=0, description="hand self-penetration measured exactly: sum of the depths "
-                                "of the hand's surface samples inside the links they may touch "
-                                "(HandModel.surface_self_penetration over OptimConfig.spen_surface_k candidates "
-                                "per grasp, from OptimConfig.spen_surface_start on) (m); off by default: it "
-                                "removes most self-intersection but cost time and side types' fingers "
-                                "(docs/datagen.md)")
-    joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
-    off_part: float = Field(0.0, ge=0, description="sum over object samples NOT on the target part of "
-                            "relu(off_part_delta - distance to the hand's undesignated links) (m): keeps the "
-                            "links without a target off the other parts, so the realised affordance vote "
-                            "matches the intended part (with resist 30, 200 grasps: weight 0 / 100 / 300 -> "
-                            "affordance match 69.5 / 71.5 / 73.5 %, fc 66 / 66.5 / 59.5 %)")
-    off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
-    vote: float = Field(1.0, ge=0, description="hinge on the realised affordance vote: relu(soft count of "
-                        "in-contact object samples on the most-touched other part - soft count on the target "
-                        "part + vote_margin), counts in samples of the vote's density (2048 per object); "
-                        "energies.vote_margin. With OptimConfig.vote_start 0.67 (the default) it acts in the last "
-                        "third of the steps; 0 = off (docs/datagen.md, 'the vote term')")
-    vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
-    vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
-    vote_margin: float = Field(20.0, ge=0, description="samples the target part must lead by in the soft count "
-                               "(the soft count and the realised vote's hard one differ by a few samples where a "
-                               "fingertip lies along a part's border; docs/datagen.md, 'The vote's lead')")
-    vote_hold_designated: bool = Field(True, description="the vote term does not push the designated links off "
-                                       "the other parts (energies.vote_margin)")
-    vote_hold_palm: bool = Field(True, description="with vote_hold_designated: the palm link, where designated, "
-                                 "is held too (False: the vote may push the palm off the other parts while the "
-                                 "designated finger links stay held; palm types on mug / teapot / drill / bowl, "
-                                 "228 grasps: affordance match 53.1 -> 58.8 %, fc 47.4 -> 45.2 %; "
-                                 "docs/datagen.md)")
-    palm: float = Field(1000.0, ge=0, description="palm types only: relu(distance from the palm link's collision "
-                        "geometry to the nearest object sample - margin) (m), so the palm touches the object "
-                        "somewhere even where the palm region cannot reach its target (energies.palm_touch; "
-                        "session 7: palm types realising palm contact DLR-HIT II 59 -> 94 %, LEAP 79 -> 96 %, "
-                        "DLR-HIT II KL(type) 0.061 -> 0.034 (weight 300: 70 %, 0.041), fc unchanged; "
-                        "docs/datagen.md)")
-    finger: float = Field(0.0, ge=0, description="palm types only (finger_all_types: every type): sum over the "
-                          "designated fingers of relu(distance from the finger's links to the nearest object sample "
-                          "- margin) (m), so every finger the type wraps touches the object somewhere "
-                          "(energies.finger_touch). Off by default; DLR-HIT II's annotation sets 1000 (its palm "
-                          "types' realised fingers 65 -> 88 %, KL(type) 0.054 -> 0.010; on LEAP it cost fc and "
-                          "time: docs/datagen.md)")
-    finger_all_types: bool = Field(False, description="the finger term for pad and side types too (their fingers "
-                                   "are then pulled onto any part: affordance match -3 to -9 points on LEAP)")
-    margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
-                          "|sdf - margin|) and penetration counts from this distance on, so the grasp state "
-                          "touches without overlap and the squeeze closes the gap")
-
-
-class DexGraspNetWeights(BaseModel):
-    """DexGraspNet's energy weights: E = E_fc + 100 E_dis + 100 E_pen + 10 E_spen + 1 E_joints."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    fc: float = Field(1.0, ge=0)
-    dis: float = Field(100.0, ge=0)
-    pen: float = Field(100.0, ge=0)
-    spen: float = Field(10.0, ge=0)
-    joints: float = Field(1.0, ge=0)
 
 
 def weighted_sum(terms: Mapping[str, Tensor], weights: BaseModel | Mapping[str, float]) -> Tensor:

@@ -35,9 +35,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
-from pydantic import BaseModel, ConfigDict, Field
 
 from .configuration import DataGenError, joint_fingers
+from .settings import InitialSamplerConfig
 from .types import GraspConfiguration, InitialPoses, PrimaryContacts
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -50,35 +50,6 @@ __all__ = ["InitialSamplerConfig", "sample_initial_poses", "farthest_points", "S
 
 class NoInitialPosesError(DataGenError):
     """No candidate passed the collision threshold within the allowed rounds."""
-
-
-class InitialSamplerConfig(BaseModel):
-    """Knobs of the Tax-DFCSampler (keyword arguments of :func:`sample_initial_poses`)."""
-
-    model_config = ConfigDict(extra="forbid")
-    batch: int = Field(64, ge=1)
-    noise: float = Field(0.004, ge=0)  # grasp-centre noise (m, per axis)
-    collision_threshold: int = Field(1, ge=1)  # tau: keep count < tau (1 = no colliding link)
-    oversample: float = Field(2.0, ge=1)
-    min_candidates: int = Field(16, ge=1, description="candidates per round at least: at batch 2 a round would "
-                                "be 4 candidates, and two rounds without a pass give up (a pinch on a bottle cap "
-                                "then failed for 2 of 5 seeds; 2 of 10 with 16)")
-    rolls: int = Field(8, ge=1)
-    blends: int = Field(3, ge=1)  # finger openings tried per candidate: aperture-fitting .. fully open
-    max_rounds: int = Field(5, ge=1)
-    clearance: float = Field(0.008, ge=0)  # m between each primary region and its contact
-    collision_margin: float = Field(0.002, ge=0)  # m a hand point must be inside the object to count
-    collision_points: int = Field(256, ge=16)  # hand surface samples for choosing blend/roll (kept: all)
-    joint_noise: float = Field(0.03, ge=0)  # rad, active fingers
-    idle_open: tuple[float, float] = (0.0, 1.0)  # fraction of the way to "open" for idle fingers
-    blend_steps: int = Field(11, ge=2)  # grid of openings between the pregrasp (0) and open (1)
-    close: float = Field(0.5, ge=0, le=1)  # the grid also closes this far beyond the pregrasp (small objects)
-    swap: bool = True
-    snap_to_part: bool = True
-    fill: bool = False  # too few kept: top up with the least-colliding rejected candidates
-    spread: float = Field(1.0, ge=1, description="draw rounds until spread x batch candidates pass (within "
-                          "max_rounds) and keep a farthest-point subset of batch of them over wrist rotation and "
-                          "position (farthest_points on [R, wrist / SPREAD_SCALE]); 1: the first batch that pass")
 
 
 SPREAD_SCALE = 0.1  # m of wrist translation that weigh as much as a unit of rotation-matrix distance in `spread`

@@ -68,30 +68,14 @@ import numpy as np
 import torch
 from pydantic import BaseModel, ConfigDict, Field
 
+from .settings import MetricsConfig
+
 __all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
            "type_distribution", "pose_std", "PoseSTD", "average_hausdorff", "ahd_matrix", "ahd_score",
            "affordance_kl", "pca_diversity", "qpos_features", "quat_to_rotvec", "quat_mean", "METRIC_COLUMNS",
            "DATASET_COLUMNS",
            "contact_maps_from_grasps", "GroupMetrics", "breakdown", "format_breakdown", "BREAKDOWNS",
            "DatasetTables", "load_dataset_tables"]
-
-TypeSource = Literal["auto", "intended", "realised"]
-
-
-class MetricsConfig(BaseModel):
-    """Knobs of :func:`dataset_metrics` (defaults are what the README numbers use)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    type_source: TypeSource = "realised"
-    subset: Literal["all", "kept"] = Field("all", description="diversity metrics over all grasps, or only those "
-                                           "whose validation succeeded (needs a validation table)")
-    state: Literal["pregrasp", "grasp", "squeeze"] = "grasp"
-    ahd_max_grasps: int = Field(64, ge=2, description="grasps per object drawn for the AHD")
-    ahd_max_points: int = Field(128, ge=1, description="points per contact map drawn for the AHD")
-    pca_components: int = Field(5, ge=1)
-    seed: int = 0
-
 
 class DatasetMetrics(BaseModel):
     """One row of the dataset table (JSON-able; ``None`` = not computable from the given tables)."""
@@ -415,8 +399,6 @@ def _feasible(hand_name: str | None, feasible_type_ids: Sequence[int] | None
             gt = get_grasp_type(t)
             sigs[t] = _signature(gt.contact_digits, gt.palm_contact)
     return ids, sigs
-
-
 
 
 def _rate(values) -> float | None:

@@ -25,10 +25,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, disturbance_resistance,
@@ -36,6 +35,7 @@ from .energies import (EnergyWeights, contact_alignment, designated_links, dfc, 
                        nearest_by_spheres, off_part_contact, palm_touch, penetration_hand_into_object,
                        penetration_object_into_hand, region_point_index, self_penetration, vote_held_links,
                        vote_margin, wrench_balance)
+from .settings import OptimConfig
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -47,68 +47,6 @@ __all__ = ["OptimConfig", "optimise", "optimise_many", "can_batch", "batch_key",
            "touch_candidates", "ObjectGeometry", "object_geometry", "nearest_object_points"]
 
 _PEN_TERMS = ("pen", "pen_obj")
-
-
-class OptimConfig(BaseModel):
-    """Optimiser settings (defaults tuned on LEAP + the built-in library)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    steps: int = Field(300, ge=0, description="Adam steps (150 -> 300: fc success 45 % -> 54 % on the "
-                       "optimiser benchmark set, twice the time)")
-    lr_pos: float = Field(0.002, gt=0, description="Adam step size of the wrist translation (m)")
-    lr_rot: float = Field(0.01, gt=0, description="Adam step size of the 6-D rotation entries")
-    lr_joint: float = Field(0.03, gt=0, description="Adam step size of the active joints (rad)")
-    lr_final: float = Field(0.1, gt=0, le=1, description="final learning rate as a fraction of the initial")
-    pen_ramp: float = Field(0.3, ge=0, le=1, description="fraction of the steps over which penetration ramps up")
-    pen_ramp_start: float = Field(0.1, ge=0, le=1)
-    weights: EnergyWeights = Field(default_factory=EnergyWeights)
-    weights_by_opposition: dict[Literal["pad", "side", "palm"], dict[str, float | bool]] = Field(
-        default_factory=dict, description="weights that replace ``weights``' for the grasps of one opposition, e.g. "
-        "{pad: {normal: 20}} (a strong normal term turns pinch pads to the object but costs palm and side grasps "
-        "their fingers; docs/datagen.md)")
-    n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
-                                 "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
-                                 "hand between samples)")
-    pen_obj_local: int | None = Field(1024, ge=1, description="per grasp, the object samples nearest its hand "
-                                      "(re-chosen every pen_obj_local_refresh steps by the self-collision spheres) "
-                                      "among which pen_obj_k are ranked exactly; None = all samples")
-    pen_obj_local_refresh: int = Field(25, ge=1)
-    pen_k: int | None = Field(256, ge=1, description="hand samples per grasp that carry the penetration gradient "
-                              "(the deepest; None = all)")
-    pen_obj_k: int | None = Field(64, ge=1, description="object samples per grasp that carry the object-into-hand "
-                                  "gradient: the nearest to the hand's collision geometry, ranked exactly every "
-                                  "pen_obj_rank_every steps; None = all local samples")
-    pen_obj_rank_every: int = Field(4, ge=1, description="steps between exact rankings of the local samples (the "
-                                    "hand moves well under a millimetre per step)")
-    vote_points: int = Field(2048, ge=1, description="object samples of the vote term (the realised vote's "
-                             "density: semantics.realised_semantics uses 2048)")
-    vote_local: int = Field(256, ge=1, description="per grasp, the vote samples nearest the hand (re-chosen with "
-                            "the penetration subset) that the vote term measures every step")
-    vote_start: float = Field(0.67, ge=0, le=1, description="fraction of the steps after which the vote term "
-                              "switches on (0: from the start; the steps before it cost nothing extra). 0.67 keeps "
-                              "most of the term's affordance gain for a fraction of its fc and time cost")
-    spen_surface_start: float = Field(0.5, ge=0, le=1, description="fraction of the steps after which the exact "
-                                      "self-penetration term (EnergyWeights.spen_surface) switches on")
-    spen_surface_k: int = Field(64, ge=1, description="hand surface samples per grasp that the exact "
-                                "self-penetration term measures (the nearest another link's spheres, re-chosen "
-                                "every pen_obj_rank_every steps)")
-    sdf_resolution: int = Field(96, ge=8)
-    seed: int = 0
-
-    @field_validator("weights_by_opposition")
-    @classmethod
-    def _known_weights(cls, v: dict) -> dict:
-        for opp, w in v.items():
-            EnergyWeights(**w)  # an unknown name or a negative value is an error here, not at the first grasp
-        return v
-
-    def for_opposition(self, opposition: str) -> "OptimConfig":
-        """These settings with ``weights_by_opposition[opposition]`` over ``weights``."""
-        over = self.weights_by_opposition.get(opposition)  # type: ignore[call-overload]
-        if not over:
-            return self
-        return self.model_copy(update={"weights": self.weights.model_copy(update=dict(over))})
 
 
 class ObjectGeometry:

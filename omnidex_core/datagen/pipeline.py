@@ -16,89 +16,21 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, NamedTuple, get_args
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field
 
 from ..dataset.records import GRASPS_TABLE, GraspRecord, grasp_schema, validation_table
 from ..dataset.store import DatasetStore
 from ..errors import OmniDexError
 from ..executors import run_tasks
-from ..objects.asset import SdfGeometry
+from .settings import METHODS, PART_PLANS, EnergyWeights, GenerateConfig, OptimConfig, StatesConfig
 
 __all__ = ["GenerateConfig", "WorkUnit", "plan_units", "generate_unit", "run_generate", "unit_seed", "METHODS"]
 
-#: The four rows of the paper's dataset table: the DexGraspNet-style baseline, + Tax-DFCSampler, + AC-Sampler,
-#: and ours (both samplers with the semantic optimiser).
-METHODS = ("dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex")
 #: Units that could not be generated, with the error (their grasps unit is written empty, so it is not retried).
 FAILURES_TABLE = "failures"
-
-
-#: How :func:`balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
-PartPlan = Literal["count", "match", "votes"]
-PART_PLANS: tuple[str, ...] = get_args(PartPlan)
-
-
-class GenerateConfig(BaseModel):
-    """Everything that defines a generation job (stored in the dataset manifest; a resume must match it)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    hand: str = "leap"
-    objects: list[str]
-    types: list[int] = Field(description="Feix ids")
-    per_type: int = Field(8, ge=1, description="grasps per (object, grasp type)")
-    batch: int = Field(8, ge=1, description="grasps per work unit")
-    seed: int = Field(0, ge=0)
-    method: Literal["dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex"] = "omnidex"
-    sim: str | None = Field("mujoco", description="validate every grasp in this simulator (None = do not)")
-    protocol: str = "fc"
-    sampler: dict[str, Any] = Field(default_factory=dict, description="Tax-DFCSampler / AC-Sampler settings")
-    settle: bool = Field(False, description="run each grasp's closing once in the validation simulator and store "
-                         "it as the closing left it, relative to where the object came to rest, where that still "
-                         "touches the object with the intended fingers and part (datagen.settle; needs sim)")
-    balance_parts: bool = Field(True, description="omnidex: plan each unit's target part so that every object's "
-                                "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
-                                "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
-                                "False: each unit draws its part at random (f_config)")
-    part_plan: PartPlan = Field(
-        "match", description="omnidex with balance_parts: 'match' balances the planned grasps per part and gives "
-        "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
-        "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
-        "docs/datagen.md, \"Planning by the predicted vote\")")
-    object_sdf: SdfGeometry = Field(
-        "mesh", description="what the samplers, the optimiser and the pregrasp search measure the object by: its mesh, "
-        "or the union of its convex pieces, which the simulators collide with ('collision'; on hollow objects the "
-        "pieces bridge part of the cavity). The semantics and the stored penetration are measured on the mesh "
-        "either way (docs/datagen.md, \"The optimiser on the simulator's geometry\")")
-    optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
-    states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings over the "
-                                   "defaults (datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
-                                   "{pad: 4}})")
-
-    @field_validator("states")
-    @classmethod
-    def _known_states(cls, v: dict[str, Any]) -> dict[str, Any]:
-        from .states import StatesConfig
-
-        StatesConfig(**v)  # an unknown field or a bad value is an error here, not in a worker
-        return v
-
-    @classmethod
-    def defaults(cls) -> dict[str, Any]:
-        """The fields' defaults (the required fields have none): what a dataset written before a field existed ran
-        with, so a resume of it compares against these (``DatasetStore.create(param_defaults=...)``, which compares
-        through JSON)."""
-        return {name: f.get_default(call_default_factory=True) for name, f in cls.model_fields.items()
-                if not f.is_required()}
-
-    @model_validator(mode="after")
-    def _settle_needs_a_simulator(self) -> "GenerateConfig":
-        if self.settle and not self.sim:
-            raise ValueError("settle=True needs a simulator (sim) to settle the grasps in")
-        return self
 
 
 @dataclass(frozen=True)
@@ -301,15 +233,12 @@ def _check_hint(hand, where: str, model: type, values: dict[str, Any]) -> None:
         raise DataGenError(f"hand {hand.name!r}: annotation datagen.{where}: {why}") from None
 
 
-def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
+def optim_config(settings: dict[str, Any], hand) -> OptimConfig:
     """The optimiser's settings for ``hand``: the job's ``settings`` (GenerateConfig.optim) over the hand
     annotation's ``datagen`` hints over the defaults. Per opposition the order is defaults < hand ``weights`` < hand
     ``weights_by_opposition`` < job ``weights`` < job ``weights_by_opposition``: a weight the job names replaces the
     hand's in every opposition. Weights that EnergyWeights rejects (an unknown name, a negative value) are an error
     naming the hand."""
-    from .energies import EnergyWeights
-    from .optimize import OptimConfig
-
     hints = hand.annotation.datagen
     hinted = dict(hints.weights)
     for where, w in [("weights", hinted)] + [(f"weights_by_opposition.{o}", dict(v))
@@ -327,13 +256,11 @@ def optim_config(settings: dict[str, Any], hand) -> "OptimConfig":
                           "weights_by_opposition": {o: v for o, v in by_opp.items() if v}})
 
 
-def states_config(settings: dict[str, Any], hand) -> "StatesConfig":
+def states_config(settings: dict[str, Any], hand) -> StatesConfig:
     """The pregrasp / squeeze settings for ``hand``: the job's ``settings`` (GenerateConfig.states) over the hand
     annotation's ``datagen.states`` over the defaults. ``squeeze_force_by_opposition`` entries merge per
     opposition, and a ``squeeze_force`` the job sets replaces the hand's per-opposition ones (as for the energy
     weights, ``optim_config``). Settings that StatesConfig rejects are an error naming the hand."""
-    from .states import StatesConfig
-
     hinted = dict(hand.annotation.datagen.states)
     _check_hint(hand, "states", StatesConfig, hinted)
     key = "squeeze_force_by_opposition"

@@ -22,12 +22,12 @@ qpos layout (the benchmark's): wrist xyz, wrist quaternion wxyz, joints in ``han
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from .energies import hand_object_depth, nearest_by_spheres, object_sdf, region_contacts, region_point_index
+from .settings import StatesConfig
 from .types import GraspBatch, OptimResult
 from .wrench import cone_balanced_forces
 
@@ -37,66 +37,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",
            "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze", "cone_squeeze", "press_targets"]
-
-
-class StatesConfig(BaseModel):
-    """How far pregrasp and squeeze move from the grasp."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    squeeze_mode: Literal["cone", "force", "depth"] = "cone"
-    squeeze_force: float = Field(8.0, ge=0, description="mean contact force of the squeeze (N), cone and force modes")
-    squeeze_mu: float = Field(0.5, ge=0, description="cone mode: friction coefficient the equilibrium forces may "
-                              "use (below the simulators' 0.6, a margin)")
-    squeeze_depth: float = Field(0.015, ge=0, description="contacts pushed this far into the object (m), depth mode")
-    pregrasp_open: float = Field(0.015, ge=0, description="contacts moved this far out of the object (m)")
-    backoff: float = Field(0.005, ge=0, description="wrist back-off along the palm normal (m), also the increment")
-    max_backoff: float = Field(0.05, ge=0)
-    open_blends: tuple[float, ...] = Field((0.0, 0.25, 0.5, 1.0), description="pregrasp search: fractions of the "
-                                           "way from the DLS-opened joints to the open pose, tried in order")
-    damping: float = Field(1e-4, gt=0, description="DLS damping lambda (m^2)")
-    path_checks: tuple[float, ...] = Field((0.2, 0.4, 0.6, 0.8, 0.9), description="pregrasp search: points of the "
-                                           "pregrasp -> grasp path (fractions) that must not penetrate deeper than "
-                                           "the grasp (a finger swinging in along its joint path can sweep through "
-                                           "the object near the end of the approach)")
-    path_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra penetration along that path")
-    sdf_resolution: int = Field(96, ge=8)
-    object_points: int = Field(8192, ge=0, description="pregrasp search: object surface samples checked against "
-                               "the hand's collision geometry (object-into-hand penetration, which the hand's "
-                               "surface samples miss where a thin part enters a link between them); 0 = off")
-    object_points_local: int = Field(2048, ge=1, description="of those, per grasp the ones nearest the hand at the "
-                                     "grasp state (by its self-collision spheres) that the search looks at")
-    object_points_k: int = Field(256, ge=1, description="of those, the ones nearest the hand's self-collision "
-                                 "spheres measured exactly at each candidate")
-    self_points_k: int = Field(128, ge=0, description="pregrasp search: per candidate, the hand's surface samples "
-                               "nearest another link's self-collision spheres whose depth inside the links they may "
-                               "touch is measured exactly (HandModel.surface_self_penetration); a candidate may not "
-                               "self-penetrate deeper than the grasp. 0 = the covering spheres' overlap, which "
-                               "misses the corners of side-by-side finger links")
-    self_tolerance: float = Field(5e-4, ge=0, description="m, allowed extra self-penetration depth at the pregrasp "
-                                  "(with self_points_k 0: 0.1 mm of the spheres' overlap sum)")
-    keep_joints_fallback: bool = Field(True, description="pregrasp search: after the open blends, try the grasp's "
-                                       "own joints with the wrist backed off")
-    touch_distance: float | None = Field(None, ge=0, description="cone / force mode: contacts farther than this (m) "
-                                         "from the surface after optimisation get no squeeze force and are left "
-                                         "out of the force balance (None = every designated contact presses)")
-    squeeze_force_by_opposition: dict[Literal["pad", "side", "palm"], float] = Field(
-        default_factory=dict, description="squeeze_force for the grasps of one opposition, e.g. {pad: 4} (LEAP at "
-        "{pad: 4, side: 4}: +7 of 200 on the optimiser benchmark set, but fc 53.4 -> 49.2 % on the README's "
-        "5-object run; docs/datagen.md, 'Squeeze force per opposition')")
-
-    @field_validator("squeeze_force_by_opposition")
-    @classmethod
-    def _non_negative(cls, v: dict) -> dict:
-        for opp, f in v.items():
-            if f < 0:
-                raise ValueError(f"squeeze_force_by_opposition.{opp}: {f} is negative")
-        return v
-
-    def for_opposition(self, opposition: str) -> "StatesConfig":
-        """These settings with ``squeeze_force_by_opposition[opposition]`` as the squeeze force."""
-        f = self.squeeze_force_by_opposition.get(opposition)  # type: ignore[call-overload]
-        return self if f is None else self.model_copy(update={"squeeze_force": f})
 
 
 def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
