@@ -12,7 +12,8 @@ Object parts keep their part colours (pale, from ``objects.render.PART_COLOURS``
 from __future__ import annotations
 
 import textwrap
-from typing import TYPE_CHECKING, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
