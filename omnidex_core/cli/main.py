@@ -21,6 +21,7 @@ from . import hands_cmd
 from . import validate_cmd
 from . import datagen_cmd
 from . import export_cmd
+from . import grasps_cmd
 
 app = typer.Typer(
     name="omnidex",
@@ -60,6 +61,7 @@ hands_cmd.attach(app)
 validate_cmd.attach(app)
 datagen_cmd.attach(app)
 export_cmd.attach(app)
+grasps_cmd.attach(app)
 
 _plugin_commands_added = False
 

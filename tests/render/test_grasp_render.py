@@ -3,40 +3,19 @@ caption (MuJoCo offscreen, MUJOCO_GL=egl)."""
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import pytest
-import trimesh
 
 pytest.importorskip("mujoco")
 
+from render_scenes import grasp_qpos  # noqa: E402
+
 from omnidex_core.hands.errors import HandShapeError  # noqa: E402
-from omnidex_core.objects import ObjectAsset, PartInfo  # noqa: E402
-from omnidex_core.plugins import registry  # noqa: E402
 from omnidex_core.render import FINGER_COLOURS, HIGHLIGHT, compose_views, render_grasp_views  # noqa: E402
 
 
-@pytest.fixture(scope="module")
-def leap():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return registry().create("hands", "leap")
-
-
-@pytest.fixture(scope="module")
-def cylinder_asset():
-    mesh = trimesh.creation.cylinder(radius=0.04, height=0.16, sections=32)
-    mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))  # axis along y
-    labels = (mesh.triangles_center[:, 1] > 0).astype(int)
-    return ObjectAsset(name="two_part_cylinder", category="cylinder", vertices=mesh.vertices, faces=mesh.faces,
-                       face_labels=labels, parts=(PartInfo(name="left", affordance="WrapGrasp"),
-                                                  PartInfo(name="right", affordance="WrapGrasp")), mass=0.1)
-
-
 def _qpos(hand) -> np.ndarray:
-    # the palm (fingers along +x, normal -z) just above the cylinder lying along y
-    return np.concatenate([[0.045, 0.022, 0.0775], [1.0, 0.0, 0.0, 0.0], hand.pose("power_pregrasp").numpy()])
+    return grasp_qpos(hand)
 
 
 def _near(img: np.ndarray, rgba) -> int:
