@@ -111,7 +111,13 @@ def import_(ctx: typer.Context,
             name: str = typer.Option(..., "--name", help="Name to store the object under."),
             labels: Optional[Path] = typer.Option(None, "--labels", help="Per-face labels (.json/.npy/.txt)."),
             parts: Optional[Path] = typer.Option(None, "--parts", help="Folder with one mesh file per part."),
-            scale: float = typer.Option(1.0, "--scale", help="Multiply coordinates (0.001 for millimetres)."),
+            scale: float = typer.Option(
+                1.0, "--scale", help="Unit conversion: multiply the file's coordinates by this factor to get metres "
+                "(0.001 for millimetres, 0.01 for centimetres). The object is stored at that size and its scale is "
+                "1: generation, validation and export use the stored mesh as it is, never scaled again."),
+            center: bool = typer.Option(False, "--center",
+                                        help="Move the origin to the centre of the mesh's bounding box (for meshes "
+                                             "whose origin is far off the object)."),
             category: Optional[str] = typer.Option(None, "--category", help="Category (default: from the name)."),
             affordance: list[str] = typer.Option([], "--affordance", "-a",
                                                   help="PART=AFFORDANCE, repeatable (e.g. handle=HandleGrasp)."),
@@ -120,7 +126,10 @@ def import_(ctx: typer.Context,
             repair: bool = typer.Option(False, "--repair", help="Drop degenerate faces instead of failing."),
             overwrite: bool = typer.Option(False, "--overwrite", help="Replace an object of the same name."),
             json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
-    """Check, label and store a user mesh in the mesh_dir object source."""
+    """Check, label and store a user mesh in the mesh_dir object source.
+
+    A mesh of several closed shells (a convex-hull set) is merged into one solid by a boolean union. Warns when the
+    origin is far off the mesh (see --center) or when no hand can close around any part (likely wrong units)."""
     from ..objects.errors import ObjectError
     from ..objects.importer import import_mesh
 
@@ -131,7 +140,8 @@ def import_(ctx: typer.Context,
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         asset = import_mesh(path, name, labels=labels, parts_dir=parts, scale=scale, category=category,
-                            affordances=_parse_affordances(affordance), mass=mass, density=density, repair=repair)
+                            affordances=_parse_affordances(affordance), mass=mass, density=density, repair=repair,
+                            center=center)
         src = reg.create("objects", "mesh_dir")
         folder = src.add(asset, overwrite=overwrite)
     msgs = [str(w.message) for w in caught]

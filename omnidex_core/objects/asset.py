@@ -75,7 +75,12 @@ class ObjectAsset(BaseModel):
         face_labels: ``(F,)`` int64, index into ``parts``.
         parts: the parts, in label order.
         mass: kilograms (``density`` = mass / volume is derived).
-        scale: factor applied to the source geometry (1.0 = as generated / as imported).
+        scale: the size of these vertices relative to the object's own geometry in its source (1.0 = as
+            generated / as imported; ``scaled(f)`` multiplies it by f). The vertices are always at that size
+            already: nothing scales them again by ``scale``. A grasp record's ``object_scale`` has the same meaning,
+            so the object of a record is ``asset.at_scale(record.object_scale)``. An import's unit conversion
+            (``--scale``) is not a scale in this sense: the imported mesh is stored in metres with scale 1.0 (the
+            factor is kept in ``params["unit_scale"]``).
         source: where it came from (``"builtin"``, a file path, ...).
         params: generator parameters (built-ins) or import settings.
     """
@@ -284,6 +289,14 @@ class ObjectAsset(BaseModel):
             raise ObjectError(f"scale factor must be positive, got {factor}")
         return self.replace(vertices=self.vertices * factor, mass=self.mass * factor ** 3,
                             scale=self.scale * factor)
+
+    def at_scale(self, scale: float) -> "ObjectAsset":
+        """This object at size ``scale`` relative to its source's geometry (the meaning of ``scale`` and of a grasp
+        record's ``object_scale``): itself when it is at that size already, else ``scaled(scale / self.scale)``."""
+        if scale <= 0:
+            raise ObjectError(f"scale must be positive, got {scale}")
+        factor = scale / self.scale
+        return self if abs(factor - 1.0) < 1e-9 else self.scaled(factor)
 
     def replace(self, **changes: Any) -> "ObjectAsset":
         """A new, validated asset with some fields changed (caches are not carried over)."""

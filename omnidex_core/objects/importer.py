@@ -12,11 +12,25 @@ and ``affordances=`` (which wins); unmapped parts get ``None`` with a warning.
 
 Checks (each error names the file and the problem): unsupported or unreadable file, no triangles, labels that do
 not match the face count, likely millimetre (or other non-metre) units, degenerate faces (``repair=True`` drops
-them), not watertight after automatic repair (merge vertices, fill holes, fix winding).
+them), not watertight after automatic repair (merge vertices, fill holes, fix winding; the error says how to close
+the mesh by hand).
+
+Shells: a mesh made of several closed shells (a convex-hull set such as V-HACD's output, or parts modelled as
+overlapping solids) is merged into one solid by a manifold3d boolean union, each output face keeping the part label
+of the input face it lies on; a shell turned inside out and lying inside the others is a cavity and is subtracted.
+Without the union the shells' overlaps are inside two surfaces at once and the signed distance is wrong there.
+
+Scale: ``scale`` converts the file's units to metres (0.001 for millimetres). The object is stored at that size
+and its ``ObjectAsset.scale`` is 1.0 (the factor is kept in ``params["unit_scale"]``): nothing downstream scales it
+again. ``center=True`` moves the origin to the centre of the mesh's bounding box.
+
+Warnings (not errors): the mesh's origin lies far from the mesh (``center`` fixes it), or every part is thicker in
+every direction than the widest opening of any available hand plugin (likely wrong units).
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import warnings
@@ -31,7 +45,8 @@ from .asset import ObjectAsset, PartInfo
 from .errors import ObjectImportError
 from .store import check_object_name
 
-__all__ = ["import_mesh", "load_mesh_file", "ObjectImportWarning", "MESH_SUFFIXES", "DEFAULT_DENSITY"]
+__all__ = ["import_mesh", "load_mesh_file", "ObjectImportWarning", "MESH_SUFFIXES", "DEFAULT_DENSITY",
+           "widest_hand_opening"]
 
 MESH_SUFFIXES = (".obj", ".stl", ".ply", ".glb", ".gltf")
 LABEL_SUFFIXES = (".json", ".npy", ".txt")
@@ -176,12 +191,21 @@ def _make_watertight(mesh: Any, labels: np.ndarray, where: str) -> tuple[Any, np
             _warn(f"{where}: mesh was not watertight; filled {len(mesh.faces) - n_old} hole face(s)")
     if not mesh.is_watertight:
         edges = mesh.edges_sorted
-        _, counts = np.unique(edges, axis=0, return_counts=True)
+        uniq, counts = np.unique(edges, axis=0, return_counts=True)
         open_edges, nonmanifold = int((counts == 1).sum()), int((counts > 2).sum())
+        where_open = ""
+        if open_edges:
+            pts = mesh.vertices[np.unique(uniq[counts == 1])]
+            lo, hi = pts.min(0), pts.max(0)
+            where_open = (f"; the open edges lie within [{', '.join(f'{v:.3f}' for v in lo)}] .. "
+                          f"[{', '.join(f'{v:.3f}' for v in hi)}] m")
         raise ObjectImportError(
-            f"{where}: mesh is not watertight ({open_edges} open edge(s), {nonmanifold} non-manifold edge(s)) "
-            f"and automatic repair (merge vertices, fill holes) failed; close the mesh in a mesh editor and "
-            f"import again")
+            f"{where}: mesh is not watertight ({open_edges} open edge(s), {nonmanifold} non-manifold edge(s)"
+            f"{where_open}) and automatic repair (merge vertices, fill small holes) failed. An open tube or "
+            f"rim (a mug's handle, a cut-off spout) cannot be closed automatically: close it in a mesh editor "
+            f"(Blender: select the boundary loop and Fill or Grid Fill, or 3D-Print Toolbox > Make Manifold; "
+            f"MeshLab: Filters > Remeshing > Close Holes), or give each part as its own closed mesh in a folder "
+            f"(--parts DIR; they are united on import), then import again")
     if not mesh.is_winding_consistent:
         trimesh.repair.fix_winding(mesh)
     if mesh.volume < 0:
@@ -191,12 +215,145 @@ def _make_watertight(mesh: Any, labels: np.ndarray, where: str) -> tuple[Any, np
     return mesh, labels
 
 
+def _shells(mesh: Any) -> list[np.ndarray]:
+    """Face indices of each connected shell of a watertight mesh."""
+    import trimesh
+
+    return [np.asarray(c, np.int64) for c in
+            trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(mesh.faces)), min_len=1)]
+
+
+def _merge_shells(mesh: Any, labels: np.ndarray, where: str) -> tuple[Any, np.ndarray]:
+    """One solid from a watertight mesh of several closed shells: a manifold3d boolean union of the shells that
+    enclose a positive volume, minus the inside-out shells lying inside them (cavities); an inside-out shell outside
+    the others is flipped. Every output face keeps the label of the input face it lies on (manifold's face ids)."""
+    import manifold3d
+    import trimesh
+
+    shells = _shells(mesh)
+    if len(shells) <= 1:
+        return mesh, labels
+
+    def solid(idx: np.ndarray, flip: bool = False) -> Any:
+        faces = mesh.faces[idx][:, ::-1] if flip else mesh.faces[idx]
+        used, inverse = np.unique(faces, return_inverse=True)
+        m = manifold3d.Manifold(manifold3d.Mesh64(np.ascontiguousarray(mesh.vertices[used], np.float64),
+                                                  np.ascontiguousarray(inverse.reshape(-1, 3), np.uint64),
+                                                  face_id=np.ascontiguousarray(idx, np.uint64)))
+        if m.status() != manifold3d.Error.NoError:
+            raise ObjectImportError(f"{where}: a shell of {len(idx)} faces is not a valid closed solid "
+                                    f"({m.status()}); fix it in a mesh editor")
+        return m
+
+    def as_trimesh(m: Any) -> tuple[Any, np.ndarray]:
+        out = m.to_mesh64()
+        return (trimesh.Trimesh(np.asarray(out.vert_properties, np.float64)[:, :3],
+                                np.asarray(out.tri_verts, np.int64), process=False),
+                np.asarray(out.face_id, np.int64))
+
+    volumes = [float(trimesh.Trimesh(mesh.vertices, mesh.faces[idx], process=False).volume) for idx in shells]
+    positive = [idx for idx, v in zip(shells, volumes) if v > 0]
+    inverted = [idx for idx, v in zip(shells, volumes) if v <= 0]
+    union = manifold3d.Manifold.batch_boolean([solid(idx) for idx in positive], manifold3d.OpType.Add)
+    cavities, flipped = [], []
+    if inverted:
+        outer, _ = as_trimesh(union)
+        for idx in inverted:
+            inside = outer.contains(mesh.vertices[np.unique(mesh.faces[idx])]).mean() > 0.5
+            (cavities if inside else flipped).append(idx)
+    if flipped:
+        union = manifold3d.Manifold.batch_boolean([union] + [solid(idx, flip=True) for idx in flipped],
+                                                  manifold3d.OpType.Add)
+        _warn(f"{where}: {len(flipped)} shell(s) were inside out; flipped")
+    if cavities:
+        union = manifold3d.Manifold.batch_boolean([union] + [solid(idx, flip=True) for idx in cavities],
+                                                  manifold3d.OpType.Subtract)
+    if union.status() != manifold3d.Error.NoError or union.is_empty():
+        raise ObjectImportError(f"{where}: the union of its {len(shells)} closed shells failed ({union.status()}); "
+                                f"merge them into one closed surface in a mesh editor")
+    merged, face_id = as_trimesh(union)
+    merged.merge_vertices()
+    if not merged.is_watertight or merged.volume <= 0:
+        raise ObjectImportError(f"{where}: the union of its {len(shells)} closed shells is not a closed surface; "
+                                f"merge them into one closed surface in a mesh editor")
+    bodies = len(_shells(merged))
+    before = sum(abs(v) for v in volumes)
+    _warn(f"{where}: {len(shells)} closed shells merged into {'one solid' if bodies == 1 else f'{bodies} solids'} "
+          f"by a boolean union ({before * 1e6:.1f} -> {merged.volume * 1e6:.1f} cm^3"
+          + (f", {len(cavities)} cavity shell(s) subtracted" if cavities else "") + ")"
+          + ("; its separate solids move as one rigid body" if bodies > 1 else ""))
+    return merged, labels[face_id]
+
+
+@functools.lru_cache(maxsize=1)
+def widest_hand_opening() -> tuple[float, str] | None:
+    """(metres, hand name): the largest distance between two fingertips of any available hand plugin, over its
+    zero pose and its named poses; None when no hand plugin loads. Nothing thicker than this in every direction fits
+    between the fingers of any hand. Computed once per process."""
+    import torch
+
+    from ..plugins import registry
+
+    best: tuple[float, str] | None = None
+    for entry in registry().entries("hands"):
+        if not entry.available:
+            continue
+        try:
+            hand = registry().shared("hands", entry.name)
+            qs = [torch.zeros(hand.n_dof, dtype=hand.dtype)] + [hand.pose(p) for p in hand.meta.pose_names]
+            tips = hand.fingertips_base(torch.stack(qs).to(hand.dtype))  # (P, F, 3)
+            span = float(torch.cdist(tips, tips).max())
+        except Exception:  # a broken third-party hand must not stop an import; it just does not count
+            continue
+        if best is None or span > best[0]:
+            best = (span, entry.name)
+    return best
+
+
+def _thickness(points: np.ndarray) -> float:
+    """The smallest extent of the points' minimum-volume oriented bounding box."""
+    import trimesh
+
+    if len(points) < 4:
+        return 0.0
+    try:
+        _, extents = trimesh.bounds.oriented_bounds(points)
+    except Exception:
+        return float(np.ptp(points, axis=0).min())
+    return float(np.min(extents))
+
+
+def _check_graspable(mesh: Any, labels: np.ndarray, names: list[str], where: str) -> None:
+    thinnest = min(_thickness(np.unique(mesh.vertices[mesh.faces[labels == i]].reshape(-1, 3), axis=0))
+                   for i in range(len(names)))
+    opening = widest_hand_opening()
+    if opening is not None and thinnest > opening[0]:
+        what = "the object" if len(names) == 1 else "every part"
+        _warn(f"{where}: {what} is at least {thinnest:.3g} m thick in every direction, more than the widest "
+              f"opening of any hand ({opening[0]:.3g} m, {opening[1]}): no hand can close around it. If the file "
+              f"is not in metres pass --scale (0.01 for centimetres, 0.001 for millimetres)")
+
+
+def _check_origin(mesh: Any, where: str) -> None:
+    lo, hi = mesh.bounds
+    off = float(np.linalg.norm((lo + hi) / 2))
+    size = float(np.max(hi - lo))
+    if off > size:
+        _warn(f"{where}: the origin is {off:.3g} m from the centre of the mesh's bounding box (the mesh is "
+              f"{size:.3g} m across); grasps are stored in this frame. Pass --center to move the origin to the "
+              f"centre")
+
+
 # -- import ----------------------------------------------------------------------------------------------------
 def import_mesh(path: str | Path | None, name: str, *, labels: str | Path | None = None,
                 parts_dir: str | Path | None = None, scale: float = 1.0, category: str | None = None,
                 affordances: Mapping[str, str | Affordance] | None = None, mass: float | None = None,
-                density: float | None = None, repair: bool = False, max_extent: float = 2.0) -> ObjectAsset:
-    """Read, check and label a user mesh; returns the asset (store it with ``MeshDirSource.add``)."""
+                density: float | None = None, repair: bool = False, max_extent: float = 2.0,
+                center: bool = False) -> ObjectAsset:
+    """Read, check and label a user mesh; returns the asset (store it with ``MeshDirSource.add``).
+
+    ``scale`` converts the file's units to metres (see the module docstring); ``center`` moves the origin to the centre of
+    the bounding box (the offset is kept in ``params["center_offset"]``)."""
     import trimesh
 
     check_object_name(name)
@@ -263,6 +420,13 @@ def import_mesh(path: str | Path | None, name: str, *, labels: str | Path | None
         face_labels = face_labels[~bad]
         _warn(f"{where}: dropped {len(idx)} degenerate face(s)")
     mesh, face_labels = _make_watertight(mesh, face_labels, where)
+    mesh, face_labels = _merge_shells(mesh, face_labels, where)
+    offset = np.zeros(3)
+    if center:
+        offset = -mesh.bounds.mean(axis=0)
+        mesh.apply_translation(offset)
+    else:
+        _check_origin(mesh, where)
 
     # parts and affordances
     if affordances:
@@ -280,15 +444,18 @@ def import_mesh(path: str | Path | None, name: str, *, labels: str | Path | None
     if (areas <= 0).any():
         empty = [p.name for p, a in zip(parts, areas) if a <= 0]
         raise ObjectImportError(f"{where}: part(s) {', '.join(empty)} have no surface left in the object")
+    _check_graspable(mesh, face_labels, names, where)
     volume = float(mesh.volume)
     if mass is None:
         mass = (density or DEFAULT_DENSITY) * volume
     if category is None:
         category = re.sub(r"_\d+$", "", name)
-    params = {"scale": scale, "labels": str(labels) if labels else None,
-              "parts_dir": str(parts_dir) if parts_dir else None, "density_given": density}
+    params = {"unit_scale": scale, "labels": str(labels) if labels else None,
+              "parts_dir": str(parts_dir) if parts_dir else None, "density_given": density,
+              "center_offset": [float(v) for v in offset] if center else None}
+    # stored in metres at the size the user asked for: scale 1.0 (ObjectAsset.scale), never applied again
     return ObjectAsset(name=name, category=category, vertices=mesh.vertices, faces=mesh.faces,
-                       face_labels=face_labels, parts=parts, mass=float(mass), scale=scale,
+                       face_labels=face_labels, parts=parts, mass=float(mass), scale=1.0,
                        source=str(Path(where).resolve()), params=params)
 
 

@@ -84,9 +84,9 @@ class SceneCache:
 
         key = (rec.hand, rec.object, rec.object_scale)
         if key not in self._scenes:
-            asset = self.load_object(rec.object)
-            if rec.object_scale != 1.0:
-                asset = asset.scaled(rec.object_scale)
+            # object_scale and asset.scale are both sizes relative to the source's geometry, and the loaded
+            # vertices are at asset.scale already: only the ratio is applied (ObjectAsset.at_scale)
+            asset = self.load_object(rec.object).at_scale(rec.object_scale)
             scene = SimScene(registry().shared("hands", rec.hand), rec.object, asset.convex_pieces(), self.physics)
             backend = registry().create("sims", self.sim)
             backend.load(scene)
