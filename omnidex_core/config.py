@@ -17,15 +17,18 @@ from typing import Any, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from .errors import ConfigError
+from .errors import ConfigError, validation_message
 from .plugins import PluginRegistry, kind_noun
 
 __all__ = ["StackConfig", "EncodersConfig", "load_config", "PLUGIN_KEYS", "CONFIG_ENV", "parse_override",
-           "resolve_device", "DEVICES"]
+           "resolve_device", "DEVICES", "SEED_MAX"]
 
 CONFIG_ENV = "OMNIDEX_CONFIG"
 DEFAULT_FILE = "omnidex.toml"
 
+
+#: The largest seed: seeds are stored as 64-bit signed integers (dataset manifests, Parquet columns).
+SEED_MAX = 2**63 - 1
 
 #: The ``device`` setting's values (``auto``: CUDA when torch sees one, else the CPU).
 Device = Literal["auto", "cpu", "cuda"]
@@ -49,7 +52,7 @@ class StackConfig(_Strict):
     reasoner: str = Field("offline", description="reasoning (LMM) backend plugin")
     objects: str = Field("builtin", description="object source plugin")
     encoders: EncodersConfig = Field(default_factory=EncodersConfig)
-    seed: int = Field(0, ge=0, description="global random seed")
+    seed: int = Field(0, ge=0, le=SEED_MAX, description="global random seed")
     device: Device = Field("auto", description="torch device; auto = cuda if present")
 
     def torch_device(self) -> str:
@@ -136,16 +139,10 @@ def _allowed_keys(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     return sorted(model.model_fields)
 
 
-def _format_validation_error(err: ValidationError, source: str) -> str:
-    lines = []
-    for e in err.errors():
-        key = ".".join(str(p) for p in e["loc"])
-        if e["type"] == "extra_forbidden":
-            allowed = ", ".join(_allowed_keys(StackConfig, e["loc"]))
-            lines.append(f"{source}: unknown key {key!r}; allowed keys: {allowed}")
-        else:
-            lines.append(f"{source}: {key}: {e['msg']} (got {e.get('input')!r})")
-    return "; ".join(lines)
+def _format_validation_error(err: ValidationError, source: str, override_keys: set[str] = frozenset()) -> str:
+    """One line naming, per error, the file or ``--set`` that gave the key, the key and what is allowed."""
+    where = lambda loc: "--set" if ".".join(map(str, loc)) in override_keys else source  # noqa: E731
+    return validation_message(err, where, lambda loc: _allowed_keys(StackConfig, loc))
 
 
 def resolve_config_path(path: str | os.PathLike[str] | None) -> Path | None:
@@ -168,10 +165,17 @@ def load_config(path: str | os.PathLike[str] | None = None, overrides: list[str]
     data: dict[str, Any] = {}
     source = str(file) if file else "config"
     if file is not None:
+        named = f"config file {file}" + (f" (${CONFIG_ENV})" if path is None and os.environ.get(CONFIG_ENV) else "")
         try:
-            data = tomllib.loads(file.read_text())
+            data = tomllib.loads(file.read_text(encoding="utf-8"))
         except FileNotFoundError:
-            raise ConfigError(f"config file {file} does not exist") from None
+            raise ConfigError(f"{named} does not exist") from None
+        except IsADirectoryError:
+            raise ConfigError(f"{named} is a directory, not a TOML file") from None
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"{named}: not UTF-8 text (byte {exc.start}); save it as UTF-8") from None
+        except OSError as exc:
+            raise ConfigError(f"{named}: cannot be read: {exc.strerror or exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"{file}: not valid TOML: {exc}") from None
     items = list(overrides.items() if isinstance(overrides, dict) else (parse_override(o) for o in overrides or []))
@@ -181,7 +185,7 @@ def load_config(path: str | os.PathLike[str] | None = None, overrides: list[str]
     try:
         cfg = StackConfig.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_format_validation_error(exc, source)) from None
+        raise ConfigError(_format_validation_error(exc, source, override_keys)) from None
     if registry is not None:
         check_plugin_names(cfg, registry, source, override_keys)
     return cfg, file

@@ -2,17 +2,41 @@
 
 Every error a user can cause (bad config, bad file, unknown name) is an ``OmniDexError`` whose message says what
 was wrong, where (file, key, field) and what would be valid. The CLI prints these as one line, no traceback.
+
+Every ``OmniDexError`` survives pickling (an error raised in a worker process reaches the user as itself): the
+root's ``__reduce__`` rebuilds the instance without calling the subclass's ``__init__``, from its ``args`` and
+attributes, so a subclass with any constructor signature round-trips without code of its own.
+
+:func:`validation_message` is the one formatter of pydantic validation errors: one line per error joined by "; ",
+each naming where the value came from (a file, a flag), the key, what is allowed and what was given.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
-__all__ = ["OmniDexError", "ConfigError", "UnknownNameError", "PluginUnavailableError", "DatasetError"]
+__all__ = ["OmniDexError", "ConfigError", "UnknownNameError", "PluginUnavailableError", "PluginBuildError",
+           "DatasetError", "GraspNetError", "CheckpointError", "validation_message"]
+
+
+def _rebuild(cls: type, args: tuple, state: dict[str, Any]) -> BaseException:
+    exc = cls.__new__(cls, *args)
+    BaseException.__init__(exc, *args)
+    exc.__dict__.update(state)
+    return exc
 
 
 class OmniDexError(Exception):
     """Root of every error raised on purpose by OmniDex."""
+
+    def __reduce__(self):
+        return _rebuild, (type(self), self.args, dict(self.__dict__))
+
+    def __str__(self) -> str:  # one message argument is the message (KeyError subclasses would quote it)
+        if len(self.args) == 1 and isinstance(self.args[0], str):
+            return self.args[0]
+        return super().__str__()
 
 
 class ConfigError(OmniDexError):
@@ -22,20 +46,65 @@ class ConfigError(OmniDexError):
 class UnknownNameError(OmniDexError, KeyError):
     """A plugin (or other named thing) was asked for by a name that is not registered."""
 
-    def __init__(self, kind: str, name: str, available: Iterable[str]):
+    def __init__(self, kind: str, name: str, available: Iterable[str], hint: str = ""):
         self.kind = kind
         self.name = name
         self.available = sorted(available)
         listed = ", ".join(self.available) if self.available else "(none installed)"
-        super().__init__(f"unknown {kind} {name!r}; available: {listed}")
-
-    def __str__(self) -> str:  # KeyError would quote the message
-        return self.args[0]
+        super().__init__(f"unknown {kind} {name!r}; available: {listed}" + (f" ({hint})" if hint else ""))
 
 
 class PluginUnavailableError(OmniDexError):
     """A plugin is registered but cannot run here (e.g. its optional dependency is missing)."""
 
 
+class PluginBuildError(PluginUnavailableError):
+    """A plugin's factory raised while building its implementation; the message names the plugin and where it
+    comes from."""
+
+
 class DatasetError(OmniDexError):
     """A dataset directory is missing, malformed, or written by an incompatible schema version."""
+
+
+class GraspNetError(OmniDexError):
+    """GraspNet input is unusable: an empty or non-finite point cloud, an empty instruction, a bad data row."""
+
+
+class CheckpointError(GraspNetError):
+    """A GraspNet checkpoint is missing, unreadable, or made for another hand or pose layout."""
+
+
+def _allowed(error: dict[str, Any]) -> str:
+    """What a pydantic error says is allowed, from its context (``ge``, ``gt``, ``le``, ``lt``, ``expected``)."""
+    ctx = error.get("ctx") or {}
+    bounds = [f"{sym} {ctx[k]}" for k, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if k in ctx]
+    if bounds:
+        return "must be " + " and ".join(bounds)
+    if "expected" in ctx:
+        return f"expected {ctx['expected']}"
+    return str(error.get("msg", "invalid")).removeprefix("Value error, ")
+
+
+def validation_message(exc: Any, source: Any, allowed_keys: Any = None) -> str:
+    """One line for a pydantic ``ValidationError``: ``SOURCE: KEY: WHAT IS ALLOWED (got VALUE)`` per error,
+    joined by "; ".
+
+    ``source`` names where the values came from (a file, a flag such as ``--optim``), or is a function of an
+    error's location giving that; ``allowed_keys(loc)``, when given, lists the keys valid at an unknown key's
+    place (``loc`` the error's location)."""
+    lines = []
+    where = source if callable(source) else (lambda loc: source)
+    for e in exc.errors():
+        key = ".".join(str(p) for p in e.get("loc", ())) or "value"
+        source = where(tuple(e.get("loc", ())))
+        if e.get("type") == "extra_forbidden":
+            keys = allowed_keys(tuple(e["loc"])) if allowed_keys else []
+            lines.append(f"{source}: unknown key {key!r}" + (f"; allowed keys: {', '.join(keys)}" if keys else ""))
+        elif e.get("type") == "missing":
+            lines.append(f"{source}: {key}: a value is required")
+        else:
+            got = e.get("input")
+            got = repr(got) if not isinstance(got, (dict, list)) or len(repr(got)) < 80 else type(got).__name__
+            lines.append(f"{source}: {key}: {_allowed(e)} (got {got})")
+    return "; ".join(lines) if lines else f"{source}: invalid"

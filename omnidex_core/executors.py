@@ -10,11 +10,45 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-__all__ = ["run_tasks", "init_worker"]
+__all__ = ["run_tasks", "init_worker", "exit_with_parent"]
+
+
+def exit_with_parent(parent_pid: int | None = None, poll_s: float = 0.5) -> None:
+    """End this process when its parent dies (e.g. ``kill -9`` of ``omnidex generate`` by an OOM killer or a batch
+    scheduler), so no worker computes on for nobody.
+
+    On Linux the kernel sends SIGKILL on the parent's death (``prctl(PR_SET_PDEATHSIG)``); everywhere, a daemon
+    thread also watches the parent pid and exits when it changes (the process was re-parented)."""
+    import sys
+    import threading
+
+    parent = os.getppid() if parent_pid is None else parent_pid
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)
+
+    def watch() -> None:
+        import time
+
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="omnidex-parent-watch", daemon=True).start()
 
 
 def init_worker() -> None:
-    """Worker start-up: one torch thread (small batched ops are much faster so on few cores)."""
+    """Worker start-up: exit when the parent dies (:func:`exit_with_parent`); one torch thread (small batched ops
+    are much faster so on few cores)."""
+    exit_with_parent()
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     import torch
 

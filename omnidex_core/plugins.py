@@ -23,7 +23,7 @@ from typing import Any
 import pluggy
 
 from . import hookspecs
-from .errors import PluginUnavailableError, UnknownNameError
+from .errors import OmniDexError, PluginBuildError, PluginUnavailableError, UnknownNameError
 from .hookspecs import KINDS, PROJECT
 
 __all__ = [
@@ -102,6 +102,20 @@ class PluginEntry:
             raise PluginUnavailableError(
                 f"{kind_noun(self.kind)} {self.name!r} (plugin {self.plugin}) failed to import: {exc}"
             ) from exc
+        except PluginUnavailableError:
+            raise
+        except Exception as exc:  # a broken plugin: name it, on one line
+            what = f"{type(exc).__name__}: {exc}" if not isinstance(exc, OmniDexError) else str(exc)
+            what = " ".join(what.split())
+            raise PluginBuildError(f"{kind_noun(self.kind)} plugin {self.name!r} ({self.origin}) failed to build: "
+                                   f"{what}") from exc
+
+    @property
+    def origin(self) -> str:
+        """Where the implementation comes from, for messages: its distribution, else its in-process plugin."""
+        if self.distribution:
+            return f"distribution {self.distribution}" + (f" {self.version}" if self.version else "")
+        return f"in-process plugin {self.plugin}"
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -190,7 +204,14 @@ class PluginRegistry:
         try:
             return self._entries[kind][name]
         except KeyError:
-            raise UnknownNameError(kind_noun(kind), name, self._entries[kind]) from None
+            raise UnknownNameError(kind_noun(kind), name, self._entries[kind], hint=self.allowlist_hint()) from None
+
+    def allowlist_hint(self) -> str:
+        """What ``$OMNIDEX_PLUGINS`` leaves out, when it is set (for messages about a missing name)."""
+        allow = _allowlist()
+        if allow is None:
+            return ""
+        return f"${ALLOWLIST_ENV}={os.environ.get(ALLOWLIST_ENV, '')!r} loads only the plugins it names"
 
     def create(self, kind: str, name: str, **kwargs: Any) -> Any:
         return self.get(kind, name).create(**kwargs)
@@ -252,6 +273,11 @@ def discover(extra_plugins: Iterable[object] = (), *, load_entrypoints: bool = T
                 failures.append(LoadFailure(ep.name, dist, f"{type(exc).__name__}: {exc}"))
                 continue
             sources[ep.name] = (dist, ver)
+        if allow:
+            known = sorted({ep.name for ep in eps})
+            for name in sorted(allow - set(known)):
+                failures.append(LoadFailure(name, None, f"${ALLOWLIST_ENV} names {name!r}, which no installed plugin "
+                                                        f"has; installed: {', '.join(known) or '(none)'}"))
     for obj in extra_plugins:
         pm.register(obj)
     return PluginRegistry(pm, sources, failures)

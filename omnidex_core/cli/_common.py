@@ -1,8 +1,12 @@
-"""Shared CLI plumbing: the per-invocation state, JSON output, one-line errors."""
+"""Shared CLI plumbing: the per-invocation state, JSON output, one-line errors, checks of the paths a command
+will write (before it writes anything)."""
 
 from __future__ import annotations
 
+import errno
 import json
+import math
+import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,9 +17,15 @@ import typer
 from rich.console import Console
 from typer.core import TyperGroup
 
-from ..errors import OmniDexError
+from ..errors import OmniDexError, validation_message
 
-__all__ = ["State", "state", "print_json", "console", "err_console", "ErrorReportingGroup"]
+__all__ = ["State", "state", "print_json", "console", "err_console", "ErrorReportingGroup", "UsageError",
+           "one_line", "check_output_dir", "check_output_file", "check_writable_dir", "finite",
+           "check_dataset_writable"]
+
+
+class UsageError(OmniDexError):
+    """A command's arguments are invalid (the message names the flag or argument and what is allowed)."""
 
 console = Console()
 err_console = Console(stderr=True)
@@ -62,14 +72,125 @@ def print_json(data: Any) -> None:
     sys.stdout.flush()
 
 
+#: OS conditions a user causes (permissions, a file where a folder should be, a full disk): one line, no traceback.
+_USER_ERRNOS = {errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT, errno.EISDIR, errno.ENOTDIR,
+                errno.EEXIST, errno.ENOENT, errno.ENAMETOOLONG, errno.ELOOP, errno.ENOTEMPTY}
+
+
+def _os_message(exc: OSError) -> str:
+    where = " -> ".join(str(f) for f in (exc.filename, exc.filename2) if f is not None)
+    what = exc.strerror or type(exc).__name__
+    out = f"{where}: {what}" if where else what
+    from ..objects.paths import CACHE_ENV, cache_root
+
+    try:
+        if exc.filename is not None and Path(cache_root()).resolve() in Path(exc.filename).resolve().parents:
+            out += f" (the cache directory; set ${CACHE_ENV} to a writable folder)"
+    except OSError:
+        pass
+    return out
+
+
+def one_line(exc: BaseException) -> str | None:
+    """The one-line message of an error a user can cause; None for any other exception (a bug: a traceback)."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from pydantic import ValidationError
+
+    if isinstance(exc, OmniDexError):
+        return str(exc)
+    if isinstance(exc, ValidationError):
+        return validation_message(exc, exc.title)
+    if isinstance(exc, OSError) and exc.errno in _USER_ERRNOS:
+        return _os_message(exc)
+    if isinstance(exc, BrokenProcessPool):
+        return ("a worker process died before finishing (killed by the OS, e.g. out of memory?); what finished is "
+                "kept: run the same command again to resume")
+    return None
+
+
 class ErrorReportingGroup(TyperGroup):
-    """Root group: an ``OmniDexError`` anywhere below becomes one line on stderr and exit status 2."""
+    """Root group: an error a user can cause anywhere below (an ``OmniDexError``, a pydantic validation error, an
+    OS condition such as a read-only folder) becomes one line on stderr and exit status 2."""
 
     def invoke(self, ctx: Any) -> Any:
         try:
             return super().invoke(ctx)
-        except OmniDexError as exc:
+        except Exception as exc:
+            message = one_line(exc)
+            if message is None:
+                raise
             from rich.markup import escape
 
-            err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
+            err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
             raise typer.Exit(2) from None
+
+
+def finite(flag: str):
+    """A typer callback: the option's value (a number, or a list of them) must be finite (click's ranges let
+    ``nan`` through)."""
+
+    def check(value):
+        for v in value if isinstance(value, (list, tuple)) else [value]:
+            if v is not None and not math.isfinite(v):
+                raise typer.BadParameter(f"{v!r} is not a finite number", param_hint=f"'{flag}'")
+        return value
+
+    return check
+
+
+def _writable(path: Path, mode: int = os.W_OK | os.X_OK) -> bool:
+    """Whether this process may write there (its effective ids; a read-only file system counts)."""
+    return os.access(path, mode, effective_ids=os.access in os.supports_effective_ids)
+
+
+def _nearest_existing(path: Path) -> Path:
+    p = path.absolute()
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def check_writable_dir(path: Path, what: str) -> None:
+    """``path`` is (or can be created as) a folder this process can write into; else a ``UsageError`` naming
+    ``what`` (a flag, an argument, an environment variable)."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{what} {path}: exists and is not a directory")
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        raise UsageError(f"{what} {path}: {base} is a file, not a directory")
+    if not _writable(base):
+        raise UsageError(f"{what} {path}: {'directory' if base == path.absolute() else 'parent directory'} "
+                         f"{base} is not writable")
+
+
+def check_output_dir(path: Path, flag: str) -> None:
+    """An output folder: an existing folder (resumed or added to) or a new one, somewhere writable."""
+    check_writable_dir(path, flag)
+
+
+def check_output_file(path: Path, flag: str, suffixes: tuple[str, ...] = ()) -> None:
+    """An output file: not a folder, in a writable folder, with one of ``suffixes`` when given."""
+    path = Path(path)
+    if path.is_dir():
+        raise UsageError(f"{flag} {path}: is a directory; give a file name")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise UsageError(f"{flag} {path}: expected a {' or '.join(suffixes)} file")
+    if path.exists() and not _writable(path, os.W_OK):
+        raise UsageError(f"{flag} {path}: the file is not writable")
+    base = _nearest_existing(path.parent)
+    if not base.is_dir():
+        raise UsageError(f"{flag} {path}: {base} is a file, not a directory")
+    if not _writable(base):
+        raise UsageError(f"{flag} {path}: directory {base} is not writable")
+
+
+def check_dataset_writable(path: Path, what: str) -> None:
+    """A dataset a command adds tables to: the folder must be writable (checked before any work)."""
+    from ..dataset import DatasetStore
+
+    DatasetStore.open(path)
+    if not _writable(path):
+        raise UsageError(f"{what} {path}: the dataset directory is not writable (read-only); copy it somewhere "
+                         "writable first")

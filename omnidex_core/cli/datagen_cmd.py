@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import Optional
 
 import typer
+from pydantic import ValidationError
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from ..errors import OmniDexError
-from ._common import console, err_console, print_json, state
+from ..config import SEED_MAX
+from ..errors import OmniDexError, validation_message
+from ..taxonomy.vocab import OPPOSITIONS
+from ._common import UsageError, check_output_dir, check_writable_dir, console, err_console, print_json, state
 
 
-class GenerateError(OmniDexError):
+class GenerateError(UsageError):
     """Bad arguments to generate / ablate."""
 
 
@@ -62,14 +66,13 @@ def _parse_fields(items: list[str] | None, model: type, option: str, example: st
             out[name] = float(value)
         except ValueError:
             raise GenerateError(f"{option} {item!r}: {value!r} is not a number") from None
+        if not math.isfinite(out[name]):
+            raise GenerateError(f"{option} {item!r}: must be a finite number")
     try:
         checked = model(**out)
-    except ValueError as e:
-        raise GenerateError(f"{option}: {e}") from None
+    except ValidationError as e:
+        raise GenerateError(validation_message(e, option)) from None
     return checked.model_dump(include=set(out))  # the fields' own types (vote_hold_designated=0 -> False)
-
-
-OPPOSITIONS = ("pad", "side", "palm")
 
 
 def _split_by_opposition(items: list[str] | None, option: str, example: str
@@ -95,7 +98,7 @@ def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
     """``["vote=1", "resist=10", "pad.normal=30"]`` -> energy weights over the defaults, checked against
     ``EnergyWeights``; ``OPPOSITION.NAME`` sets a weight for the grasps of one opposition only
     (``OptimConfig.weights_by_opposition``; ``optim_settings`` splits them off)."""
-    from ..datagen.energies import EnergyWeights
+    from ..datagen.settings import EnergyWeights
 
     fields = tuple(EnergyWeights.model_fields)
     plain, scoped = _split_by_opposition(items, "--weight", "pad.normal=30")
@@ -109,14 +112,14 @@ def parse_weights(items: list[str] | None) -> dict[str, float | bool]:
 
 def optim_fields() -> tuple[str, ...]:
     """The OptimConfig fields ``--optim`` may set: its numeric scalars (weights have ``--weight``)."""
-    from ..datagen.optimize import OptimConfig
+    from ..datagen.settings import OptimConfig
 
     return tuple(n for n, f in OptimConfig.model_fields.items() if f.annotation in (int, float))
 
 
 def parse_optim(items: list[str] | None) -> dict[str, float | int]:
     """``["vote_start=0.5", "lr_pos=0.003"]`` -> optimiser settings over the defaults, checked by ``OptimConfig``."""
-    from ..datagen.optimize import OptimConfig
+    from ..datagen.settings import OptimConfig
 
     return _parse_fields(items, OptimConfig, "--optim", "vote_start=0.5", optim_fields(),
                          "optimiser setting")
@@ -125,7 +128,7 @@ def parse_optim(items: list[str] | None) -> dict[str, float | int]:
 def parse_contacts(items: list[str] | None) -> dict[str, float | int]:
     """``["clear_keep=0.5"]`` -> AC-Sampler settings over the defaults, checked by ``ContactSamplerConfig``
     (``GenerateConfig.sampler["contacts"]``)."""
-    from ..datagen.contacts import ContactSamplerConfig
+    from ..datagen.settings import ContactSamplerConfig
 
     return _parse_fields(items, ContactSamplerConfig, "--contacts", "clear_keep=0.5",
                          tuple(ContactSamplerConfig.model_fields), "AC-Sampler setting")
@@ -134,7 +137,7 @@ def parse_contacts(items: list[str] | None) -> dict[str, float | int]:
 def parse_initial(items: list[str] | None) -> dict[str, float | int]:
     """``["spread=3"]`` -> Tax-DFCSampler settings over the defaults, checked by ``InitialSamplerConfig``
     (``GenerateConfig.sampler["initial"]``; its numeric fields except ``batch``, which is the unit's size)."""
-    from ..datagen.initial import InitialSamplerConfig
+    from ..datagen.settings import InitialSamplerConfig
 
     fields = tuple(n for n, f in InitialSamplerConfig.model_fields.items()
                    if f.annotation in (int, float) and n != "batch")
@@ -155,7 +158,7 @@ def parse_states(items: list[str] | None) -> dict:
     """``["squeeze_force=6", "pad.squeeze_force=4"]`` -> pregrasp / squeeze settings over the defaults
     (``GenerateConfig.states``), checked by ``StatesConfig``: its numeric fields, and ``OPPOSITION.squeeze_force``
     for the grasps of one opposition (``StatesConfig.squeeze_force_by_opposition``)."""
-    from ..datagen.states import StatesConfig
+    from ..datagen.settings import StatesConfig
 
     fields = tuple(n for n, f in StatesConfig.model_fields.items() if f.annotation in (int, float))
     plain, scoped = _split_by_opposition(items, "--states", "pad.squeeze_force=4")
@@ -171,11 +174,13 @@ def parse_states(items: list[str] | None) -> dict:
                 by[opp] = float(value)
             except ValueError:
                 raise GenerateError(f"--states {opp}.{item}: {value!r} is not a number") from None
+            if not math.isfinite(by[opp]):
+                raise GenerateError(f"--states {opp}.{item}: must be a finite number")
     if by:
         try:
             StatesConfig(squeeze_force_by_opposition=by)
-        except ValueError as e:
-            raise GenerateError(f"--states: {e}") from None
+        except ValidationError as e:
+            raise GenerateError(validation_message(e, "--states")) from None
         out["squeeze_force_by_opposition"] = by
     return out
 
@@ -196,6 +201,9 @@ def resolve_types(spec: str, hand_name: str) -> list[int]:
     verdicts = {v.type.id: v for v in assess_types(fingers, hand_name)}
     if spec.strip().lower() == "all":
         return [i for i, v in verdicts.items() if v.feasible]
+    if not [k for k in spec.split(",") if k.strip()]:
+        raise GenerateError(f"--types {spec!r} names no grasp type; give Feix ids or names (e.g. 1,9,tripod) or "
+                            "'all'")
     out = []
     for t in kb.resolve(spec):
         v = verdicts[t.id]
@@ -204,6 +212,22 @@ def resolve_types(spec: str, hand_name: str) -> list[int]:
                                 f"{v.reason}")
         out.append(t.id)
     return out
+
+
+def _job_config(out: Path, **fields):
+    """The ``GenerateConfig`` of the CLI's values, checked (``datagen.checks.check_job``) before anything is written:
+    an error names the flag; nothing is created."""
+    from ..datagen.checks import check_job
+    from ..datagen.settings import GenerateConfig
+    from ..objects.paths import CACHE_ENV, cache_root
+
+    try:
+        cfg = GenerateConfig(**fields)
+    except ValidationError as e:
+        raise GenerateError(validation_message(e, "generation job")) from None
+    check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
+    check_job(cfg, out)
+    return cfg
 
 
 def _progress_bar(label: str, disable: bool):
@@ -247,7 +271,8 @@ def attach(app: typer.Typer) -> None:
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
         group: int = typer.Option(4, "--group", min=1, help="Units of one grasp type (on different objects) a "
                                   "worker optimises in one batch: the same grasps up to rounding, less time each."),
-        seed: Optional[int] = typer.Option(None, "--seed", help="Job seed (default: the config's)."),
+        seed: Optional[int] = typer.Option(None, "--seed", min=0, max=SEED_MAX,
+                                           help="Job seed (default: the config's)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Optimisation steps (default: the "
                                             "method's: 300 ours, 6000 DexGraspNet)."),
         settle: bool = typer.Option(False, "--settle", help="Store each grasp as one closing in the validation "
@@ -284,11 +309,12 @@ def attach(app: typer.Typer) -> None:
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
-        from ..datagen.pipeline import METHODS, PART_PLANS, GenerateConfig
+        from ..datagen.settings import METHODS, PART_PLANS
         from ..objects.asset import SDF_GEOMETRIES
 
         st = state(ctx)
         stack = st.config()
+        check_output_dir(out, "--out")
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         if method not in METHODS:
@@ -302,12 +328,14 @@ def attach(app: typer.Typer) -> None:
         sim = stack.sim if sim is None else (None if sim.lower() == "none" else sim)
         if sim is not None:
             st.registry.get("sims", sim)
-        cfg = GenerateConfig(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
-                             per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
-                             method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                             part_plan=part_plan, object_sdf=object_sdf,
-                             optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
-                             sampler=sampler_settings(contacts, initial), states=parse_states(states))
+        if settle and sim is None:
+            raise GenerateError("--settle needs a simulator to settle the grasps in; drop --sim none (or --settle)")
+        cfg = _job_config(out, hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
+                          per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
+                          method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
+                          part_plan=part_plan, object_sdf=object_sdf,
+                          optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
+                          sampler=sampler_settings(contacts, initial), states=parse_states(states))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device(), group)
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,
@@ -371,7 +399,7 @@ def attach(app: typer.Typer) -> None:
         per_type: int = typer.Option(4, "--per-type", min=1),
         batch: int = typer.Option(8, "--batch", min=1),
         workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1),
-        seed: Optional[int] = typer.Option(None, "--seed"),
+        seed: Optional[int] = typer.Option(None, "--seed", min=0, max=SEED_MAX),
         steps: int = typer.Option(300, "--steps", min=1, help="Optimisation steps, the same for every row."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight of the omnidex row's "
                                                    "optimiser, NAME=VALUE (repeatable; the DexGraspNet-style rows "
@@ -385,21 +413,27 @@ def attach(app: typer.Typer) -> None:
         """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
         optimisation steps and seed."""
         from ..datagen.metrics import format_table
-        from ..datagen.pipeline import METHODS, GenerateConfig
+        from ..datagen.settings import METHODS
 
         st = state(ctx)
         stack = st.config()
+        check_output_dir(out, "--out")
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         base = dict(hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand), per_type=per_type,
                     batch=batch, seed=stack.seed if seed is None else seed, sim=stack.sim, balance_parts=balance_parts)
         ours = optim_settings(steps, parse_weights(weight), parse_optim(optim))
         device = stack.torch_device()
+        cfgs = {}
+        for method in METHODS:  # every row checked before the first is written
+            sub = out / method.replace("+", "_")
+            cfgs[method] = _job_config(sub, method=method, optim=ours if method == "omnidex" else {"steps": steps},
+                                       **base)
         rows = {}
-        for method in METHODS:
-            cfg = GenerateConfig(method=method, optim=ours if method == "omnidex" else {"steps": steps}, **base)
-            _run(out / method.replace("+", "_"), cfg, "local", workers, None, json_, method, device)
-            rows[method] = _metrics(out / method.replace("+", "_"))
+        for method, cfg in cfgs.items():
+            sub = out / method.replace("+", "_")
+            _run(sub, cfg, "local", workers, None, json_, method, device)
+            rows[method] = _metrics(sub)
         dumped = {k: v.model_dump(mode="json") for k, v in rows.items()}
         (out / "ablation.json").write_text(json.dumps(dumped, indent=2))
         if json_:

@@ -5,17 +5,27 @@ Layout::
     DIR/manifest.json                 schema version, stack config, software versions, seed, job parameters
     DIR/<table>/<unit>.parquet        one part file per completed work unit (e.g. object x grasp type x batch)
     DIR/<table>/_plan.json            optional: the unit keys a job intends to write (for progress / info)
+    DIR/<table>/_sums/<unit>.parquet.json   the part's size and sha256, recorded when it was written
 
 A part is written to a hidden temporary file and then hard-linked into place (which fails if the name exists),
 so a crash leaves at most a hidden ``.tmp-*`` file that every reader ignores, and two writers of the same unit
 can never both land: a unit is written exactly once. A unit is complete iff its part file exists, so a writer
 resumes by skipping ``completed_units()``. Part files are plain Parquet, readable by pandas, DuckDB, Hugging Face
 datasets and Ray Data (they skip dot-files, as pyarrow does).
+
+Each part's size and sha256 are recorded next to it (``_sums/``, which readers skip as they skip ``_plan.json``),
+so a truncated or overwritten part is found: readers raise a ``DatasetError`` naming the file, and ``check()`` /
+``repair()`` (run by every resume and by ``omnidex dataset check``) list and set aside corrupt parts, so the
+job regenerates them. Tables named ``<base>.<qualifier>`` (``validation.mujoco.fc``) are derived from the unit's
+rows in the base tables: a corrupt part of a base table (``grasps``) sets aside the unit's parts in every table,
+one of a derived table only itself.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import errno
+import hashlib
 import importlib.metadata as md
 import json
 import os
@@ -24,21 +34,23 @@ import re
 import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 from urllib.parse import quote, unquote
 
 import pyarrow as pa
 import pyarrow.parquet as pq
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..errors import DatasetError
+from ..errors import DatasetError, validation_message
 
-__all__ = ["DatasetStore", "Manifest", "SCHEMA_VERSION", "MANIFEST_NAME", "software_versions"]
+__all__ = ["DatasetStore", "Manifest", "SCHEMA_VERSION", "MANIFEST_NAME", "software_versions", "BadPart"]
 
 SCHEMA_VERSION = 1
 MANIFEST_NAME = "manifest.json"
 PLAN_NAME = "_plan.json"
+SUMS_DIR = "_sums"
 _TMP_PREFIX = ".tmp-"
+_CORRUPT_PREFIX = ".corrupt-"
 _TABLE_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
 _TRACKED_DISTS = ("omnidex", "torch", "numpy", "pyarrow", "pytorch-kinematics", "trimesh", "mujoco", "pybullet",
                   "sapien", "coacd", "diffusers", "litellm", "ray")
@@ -65,6 +77,25 @@ class Manifest(BaseModel):
     stack: dict[str, Any] = Field(default_factory=dict)
     params: dict[str, Any] = Field(default_factory=dict, description="job parameters that define the units")
     versions: dict[str, str] = Field(default_factory=software_versions)
+
+
+class BadPart(NamedTuple):
+    """A part file that is not what was written: truncated, overwritten, unreadable."""
+
+    table: str
+    key: str
+    path: Path
+    reason: str
+
+
+def _file_sum(path: Path) -> tuple[int, str]:
+    h = hashlib.sha256()
+    size = 0
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+            size += len(block)
+    return size, h.hexdigest()
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -121,6 +152,7 @@ class DatasetStore:
                     raise DatasetError(
                         f"{root / MANIFEST_NAME}: cannot resume, {name} differs{what} (dataset has {a!r}, this "
                         f"run asks for {b!r}); use a new output directory")
+            store.repair()  # corrupt parts count as not done: this run writes them again
             return store
         root.mkdir(parents=True, exist_ok=True)
         _atomic_write_text(root / MANIFEST_NAME, want.model_dump_json(indent=2))
@@ -133,17 +165,21 @@ class DatasetStore:
         if not path.is_file():
             raise DatasetError(f"{root} is not an OmniDex dataset (no {MANIFEST_NAME})")
         try:
-            raw = json.loads(path.read_text())
-        except json.JSONDecodeError as exc:
-            raise DatasetError(f"{path}: not valid JSON: {exc}") from None
+            raw = json.loads(path.read_text(encoding="utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise DatasetError(f"{path}: not valid JSON ({exc}); the manifest is damaged") from None
+        except OSError as exc:
+            raise DatasetError(f"{path}: cannot be read: {exc.strerror or exc}") from None
+        if not isinstance(raw, dict):
+            raise DatasetError(f"{path}: a manifest is a JSON object, this file holds a {type(raw).__name__}")
         version = raw.get("schema_version")
         if version != SCHEMA_VERSION:
             raise DatasetError(f"{path}: schema_version {version!r} is not supported (this OmniDex reads "
                                f"{SCHEMA_VERSION})")
         try:
             manifest = Manifest.model_validate(raw)
-        except Exception as exc:
-            raise DatasetError(f"{path}: invalid manifest: {exc}") from None
+        except ValidationError as exc:
+            raise DatasetError(validation_message(exc, f"{path}: invalid manifest")) from None
         return cls(root, manifest)
 
     # -- tables and units ------------------------------------------------------------------------------------
@@ -175,6 +211,10 @@ class DatasetStore:
     def temp_files(self) -> list[Path]:
         return sorted(p for p in self.root.rglob(f"{_TMP_PREFIX}*"))
 
+    def set_aside_files(self) -> list[Path]:
+        """Corrupt parts that ``repair()`` set aside (hidden, ignored by readers; safe to delete)."""
+        return sorted(p for p in self.root.rglob(f"{_CORRUPT_PREFIX}*"))
+
     def write_unit(self, table: str, key: str, data: pa.Table | Sequence[Mapping[str, Any]],
                    schema: pa.Schema | None = None) -> Path:
         """Write one unit's rows as a part file, atomically and at most once.
@@ -200,41 +240,139 @@ class DatasetStore:
             pq.write_table(data, tmp)
             with open(tmp, "rb") as fh:
                 os.fsync(fh.fileno())
+            size, digest = _file_sum(tmp)
             try:
                 os.link(tmp, final)  # atomic, and refuses to replace an existing unit
             except FileExistsError:
                 raise DatasetError(f"{final}: unit {key!r} already exists in table {table!r} "
                                    "(datasets are append-only; skip completed_units() when resuming)") from None
-            except OSError:  # file systems without hard links: rename (still atomic, not exclusive)
+            except OSError as exc:  # file systems without hard links: rename (still atomic, not exclusive)
+                if exc.errno in (errno.EACCES, errno.EROFS, errno.ENOSPC, errno.EDQUOT):
+                    raise
                 if final.exists():
                     raise DatasetError(f"{final}: unit {key!r} already exists in table {table!r}") from None
                 os.replace(tmp, final)
         finally:
             tmp.unlink(missing_ok=True)
+        # after the part (a crash in between leaves a part without its sum, which check() reads through instead)
+        sums = final.parent / SUMS_DIR
+        sums.mkdir(exist_ok=True)
+        _atomic_write_text(sums / f"{final.name}.json", json.dumps({"size": size, "sha256": digest}))
         return final
+
+    # -- integrity -------------------------------------------------------------------------------------------
+    def recorded_sum(self, path: Path) -> dict[str, Any] | None:
+        """The size and sha256 recorded when the part ``path`` was written (None: not recorded)."""
+        rec = path.parent / SUMS_DIR / f"{path.name}.json"
+        try:
+            data = json.loads(rec.read_text())
+            return {"size": int(data["size"]), "sha256": str(data["sha256"])}
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
+    def part_problem(self, path: Path, *, full: bool = True) -> str | None:
+        """Why the part ``path`` is not what was written, or None. ``full``: compare the sha256 too (else the
+        size only); a part with no recorded sum is read through (pyarrow must parse it)."""
+        want = self.recorded_sum(path)
+        try:
+            size = path.stat().st_size
+        except OSError as exc:
+            return f"cannot be read ({exc.strerror})"
+        if want is not None:
+            if size != want["size"]:
+                return f"{size} bytes, {want['size']} were written (truncated or overwritten)"
+            if full and _file_sum(path)[1] != want["sha256"]:
+                return "its sha256 differs from the one recorded when it was written (overwritten or damaged)"
+            return None
+        try:
+            pq.read_table(path)
+        except Exception as exc:  # noqa: BLE001 - pyarrow raises several kinds for a damaged file
+            return f"not a readable Parquet file ({type(exc).__name__}: {' '.join(str(exc).split())})"
+        return None
+
+    def check(self, tables: Iterable[str] | None = None) -> list[BadPart]:
+        """Every part of ``tables`` (default: all) that is not what was written (size, sha256, or unreadable)."""
+        bad = []
+        for t in (self.tables() if tables is None else tables):
+            for f in self.part_files(t):
+                reason = self.part_problem(f)
+                if reason:
+                    bad.append(BadPart(t, _unit_key(f.name), f, reason))
+        return bad
+
+    def repair(self, bad: Sequence[BadPart] | None = None) -> list[Path]:
+        """Set corrupt parts aside (renamed to hidden ``.corrupt-*`` files, which readers skip) so that the units
+        count as not done and a resume writes them again; returns the parts set aside. A corrupt part of a base
+        table sets aside the unit in every table (its derived rows were made from it), one of a derived table
+        (``<base>.<qualifier>``) only itself. Nothing is written when nothing is corrupt."""
+        bad = self.check() if bad is None else bad
+        targets: dict[Path, None] = {}
+        for b in bad:
+            targets[b.path] = None
+            if "." not in b.table:
+                for t in self.tables():
+                    p = self.unit_path(t, b.key)
+                    if p.exists():
+                        targets[p] = None
+        for p in targets:
+            os.replace(p, p.with_name(f"{_CORRUPT_PREFIX}{uuid.uuid4().hex[:8]}-{p.name}"))
+            (p.parent / SUMS_DIR / f"{p.name}.json").unlink(missing_ok=True)
+        return list(targets)
+
+    def _checked(self, path: Path) -> Path:
+        reason = self.part_problem(path, full=False)
+        if reason:
+            raise DatasetError(f"{path}: corrupt part: {reason}; run `omnidex dataset check {self.root}` to find "
+                               "and regenerate the corrupt parts")
+        return path
+
+    def _read_part(self, path: Path, what: str, fn):
+        self._checked(path)
+        try:
+            return fn(path)
+        except (pa.ArrowException, OSError) as exc:
+            raise DatasetError(f"{path}: corrupt part: cannot read its {what} ({' '.join(str(exc).split())}); run "
+                               f"`omnidex dataset check {self.root}` to find and regenerate the corrupt parts") from None
 
     # -- plan ------------------------------------------------------------------------------------------------
     def set_plan(self, table: str, keys: Iterable[str]) -> None:
-        """Record which units a job intends to write (merged with any earlier plan)."""
+        """Record which units a job intends to write (merged with any earlier plan; nothing is written when the plan
+        already holds them all, so a complete dataset on a read-only file system can be resumed and read). A
+        damaged plan (e.g. truncated by a full disk) is replaced: the plan is recomputed by every job."""
         d = self.table_dir(table)
+        try:
+            have = self.planned_units(table)
+        except DatasetError:
+            have = []
+        merged = list(dict.fromkeys([*have, *keys]))
+        if merged == have and (d / PLAN_NAME).is_file():
+            return
         d.mkdir(parents=True, exist_ok=True)
-        merged = list(dict.fromkeys([*self.planned_units(table), *keys]))
         _atomic_write_text(d / PLAN_NAME, json.dumps({"units": merged}))
 
     def planned_units(self, table: str) -> list[str]:
         path = self.table_dir(table) / PLAN_NAME
         if not path.is_file():
             return []
-        return list(json.loads(path.read_text())["units"])
+        try:
+            units = json.loads(path.read_text())["units"]
+            if not isinstance(units, list) or not all(isinstance(u, str) for u in units):
+                raise TypeError("units is not a list of names")
+        except (ValueError, KeyError, TypeError) as exc:
+            raise DatasetError(f"{path}: damaged plan ({type(exc).__name__}: {exc}); re-run the job to write it "
+                               "again, or delete the file") from None
+        return list(units)
 
     # -- reading ---------------------------------------------------------------------------------------------
     def read(self, table: str, columns: Sequence[str] | None = None) -> pa.Table:
-        """All completed rows of ``table`` (an empty table when none)."""
+        """All completed rows of ``table`` (an empty table when none); a corrupt part is a ``DatasetError`` naming
+        it."""
         files = self.part_files(table)
         if not files:
             return pa.table({})
-        schema = pa.unify_schemas([pq.read_schema(f) for f in files], promote_options="permissive")
-        parts = [pq.read_table(f, columns=columns, schema=None) for f in files]
+        schema = pa.unify_schemas([self._read_part(f, "schema", pq.read_schema) for f in files],
+                                  promote_options="permissive")
+        parts = [self._read_part(f, "rows", lambda p: pq.read_table(p, columns=columns, schema=None)) for f in files]
         parts = [p.cast(pa.schema([schema.field(n) for n in p.column_names])) for p in parts]
         out = pa.concat_tables(parts, promote_options="permissive")
         return out.replace_schema_metadata(None)
@@ -244,7 +382,7 @@ class DatasetStore:
         path = self.unit_path(table, key)
         if not path.is_file():
             raise DatasetError(f"{self.root}: table {table!r} has no unit {key!r}")
-        return pq.read_table(path, columns=columns).replace_schema_metadata(None)
+        return self._read_part(path, "rows", lambda p: pq.read_table(p, columns=columns)).replace_schema_metadata(None)
 
     @property
     def objects_dir(self) -> Path:
@@ -255,7 +393,8 @@ class DatasetStore:
         return self.read(table, columns).to_pandas()
 
     def row_count(self, table: str) -> int:
-        return sum(pq.ParquetFile(f).metadata.num_rows for f in self.part_files(table))
+        return sum(self._read_part(f, "row count", lambda p: pq.ParquetFile(p).metadata.num_rows)
+                   for f in self.part_files(table))
 
     def info(self) -> dict[str, Any]:
         """The documented ``omnidex dataset info --json`` shape (docs/cli-json.md)."""
@@ -274,4 +413,5 @@ class DatasetStore:
         m = self.manifest
         return {"schema": 1, "path": str(self.root), "format": m.format, "schema_version": m.schema_version,
                 "created": m.created, "seed": m.seed, "stack": m.stack, "params": m.params, "versions": m.versions,
-                "tables": tables, "temp_files": len(self.temp_files())}
+                "tables": tables, "temp_files": len(self.temp_files()),
+                "corrupt_set_aside": len(self.set_aside_files())}

@@ -71,7 +71,7 @@ def test_unknown_key_lists_allowed_keys(tmp_path):
 def test_bad_value_lists_allowed_values(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv(CONFIG_ENV, raising=False)
-    with pytest.raises(ConfigError, match=r"device: Input should be 'auto', 'cpu' or 'cuda'"):
+    with pytest.raises(ConfigError, match=r"device: expected 'auto', 'cpu' or 'cuda' \(got 'tpu'\)"):
         load_config(None, ["device=tpu"])
 
 
