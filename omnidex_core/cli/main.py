@@ -22,6 +22,7 @@ from . import validate_cmd
 from . import datagen_cmd
 from . import export_cmd
 from . import grasps_cmd
+from . import report_cmd
 
 app = typer.Typer(
     name="omnidex",
@@ -62,6 +63,7 @@ validate_cmd.attach(app)
 datagen_cmd.attach(app)
 export_cmd.attach(app)
 grasps_cmd.attach(app)
+report_cmd.attach(app)
 
 _plugin_commands_added = False
 

@@ -98,8 +98,8 @@ def render_grasp_views(hand: "HandModel", asset: "ObjectAsset", qpos: Sequence[f
 
 
 def compose_views(images: Sequence[np.ndarray], caption: str, *, columns: int | None = None) -> np.ndarray:
-    """Tile equally sized images in a grid (``columns`` per row; about square when None) under a caption band;
-    returns one (H, W, 3) uint8 image."""
+    """Tile equally sized images in a grid (``columns`` per row; about square when None) under a caption band
+    (none for an empty caption); returns one (H, W, 3) uint8 image."""
     from PIL import Image, ImageDraw, ImageFont
 
     if not images:
@@ -113,7 +113,7 @@ def compose_views(images: Sequence[np.ndarray], caption: str, *, columns: int | 
     font = ImageFont.load_default(size=14)
     chars = max(20, int(cols * w / 7.5))
     lines = [ln for para in caption.splitlines() for ln in (textwrap.wrap(para, chars) or [""])]
-    band = 10 + 18 * len(lines)
+    band = 10 + 18 * len(lines) if lines else 0  # no caption, no band
     bg = tuple(int(255 * c) for c in BACKGROUND)
     canvas = Image.new("RGB", (cols * w, band + rows * h), (255, 255, 255))
     draw = ImageDraw.Draw(canvas)
