@@ -17,7 +17,8 @@ from collections.abc import Iterable
 from typing import Any
 
 __all__ = ["OmniDexError", "ConfigError", "UnknownNameError", "PluginUnavailableError", "PluginBuildError",
-           "DatasetError", "GraspNetError", "CheckpointError", "validation_message"]
+           "DatasetError", "GraspNetError", "CheckpointError", "ReasonerError", "BackendError",
+           "ResponseInvalidError", "validation_message"]
 
 
 def _rebuild(cls: type, args: tuple, state: dict[str, Any]) -> BaseException:
@@ -75,6 +76,18 @@ class CheckpointError(GraspNetError):
     """A GraspNet checkpoint is missing, unreadable, or made for another hand or pose layout."""
 
 
+class ReasonerError(OmniDexError):
+    """Reasoner input is unusable: a bad option, a dataset without grasps, a labelled set that does not parse."""
+
+
+class BackendError(ReasonerError):
+    """A reasoning backend could not answer (timeouts, HTTP errors, a missing API key) after its retries."""
+
+
+class ResponseInvalidError(ReasonerError):
+    """A backend's answer is not JSON or does not fit the agent's schema (after the one repair request)."""
+
+
 def _allowed(error: dict[str, Any]) -> str:
     """What a pydantic error says is allowed, from its context (``ge``, ``gt``, ``le``, ``lt``, ``expected``)."""
     ctx = error.get("ctx") or {}
@@ -84,6 +97,15 @@ def _allowed(error: dict[str, Any]) -> str:
     if "expected" in ctx:
         return f"expected {ctx['expected']}"
     return str(error.get("msg", "invalid")).removeprefix("Value error, ")
+
+
+def _shown(value: Any, limit: int = 60) -> str:
+    """A short repr of a rejected value (an array by its shape, a long value cut)."""
+    shape = getattr(value, "shape", None)
+    if shape is not None and len(shape) > 0:
+        return f"an array of shape {tuple(shape)}"
+    text = " ".join(repr(value).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def validation_message(exc: Any, source: Any, allowed_keys: Any = None) -> str:
@@ -104,7 +126,5 @@ def validation_message(exc: Any, source: Any, allowed_keys: Any = None) -> str:
         elif e.get("type") == "missing":
             lines.append(f"{source}: {key}: a value is required")
         else:
-            got = e.get("input")
-            got = repr(got) if not isinstance(got, (dict, list)) or len(repr(got)) < 80 else type(got).__name__
-            lines.append(f"{source}: {key}: {_allowed(e)} (got {got})")
+            lines.append(f"{source}: {key}: {_allowed(e)} (got {_shown(e.get('input'))})")
     return "; ".join(lines) if lines else f"{source}: invalid"

@@ -9,7 +9,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from ._common import console, print_json, state
+from ._common import check_output_file, console, print_json, state
 
 hands_app = typer.Typer(help="Inspect and render the registered hands.", no_args_is_help=True)
 
@@ -86,6 +86,7 @@ def render(ctx: typer.Context, name: str = typer.Argument(..., help="Hand name."
     """Offscreen MuJoCo picture of the hand (generated MJCF; MUJOCO_GL=egl on a machine without a display)."""
     from ..hands.render import render_hand
 
+    check_output_file(out, "--out", (".png",))
     hand = _create(ctx, name)
     qv = hand.parse_q(q)[0] if q is not None else hand.pose(pose)
     path = render_hand(hand, qv, out, width=width, height=height)

@@ -9,7 +9,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from ._common import console, err_console, print_json, state
+from ._common import UsageError, check_output_file, console, err_console, finite, print_json, state
 
 objects_app = typer.Typer(help="Objects with functional-affordance parts (built-in library and imported meshes).",
                           no_args_is_help=True)
@@ -121,8 +121,9 @@ def import_(ctx: typer.Context,
             category: Optional[str] = typer.Option(None, "--category", help="Category (default: from the name)."),
             affordance: list[str] = typer.Option([], "--affordance", "-a",
                                                   help="PART=AFFORDANCE, repeatable (e.g. handle=HandleGrasp)."),
-            mass: Optional[float] = typer.Option(None, "--mass", help="Mass in kg."),
-            density: Optional[float] = typer.Option(None, "--density", help="Density in kg/m^3 (default 500)."),
+            mass: Optional[float] = typer.Option(None, "--mass", help="Mass in kg.", callback=finite("--mass")),
+            density: Optional[float] = typer.Option(None, "--density", help="Density in kg/m^3 (default 500).",
+                                                    callback=finite("--density")),
             repair: bool = typer.Option(False, "--repair", help="Drop degenerate faces instead of failing."),
             overwrite: bool = typer.Option(False, "--overwrite", help="Replace an object of the same name."),
             json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
@@ -130,18 +131,27 @@ def import_(ctx: typer.Context,
 
     A mesh of several closed shells (a convex-hull set) is merged into one solid by a boolean union. Warns when the
     origin is far off the mesh (see --center) or when no hand can close around any part (likely wrong units)."""
-    from ..objects.errors import ObjectError
+    from pydantic import ValidationError
+
+    from ..errors import validation_message
+    from ..objects.errors import ObjectError, ObjectImportError
     from ..objects.importer import import_mesh
 
+    for flag, value in (("--mass", mass), ("--density", density), ("--scale", scale)):
+        if value is not None and not value > 0:
+            raise UsageError(f"{flag} {value:g}: must be a positive number")
     reg = state(ctx).registry
     for e in reg.entries("objects"):
         if e.name != "mesh_dir" and e.available and e.create().has(name):
             raise ObjectError(f"object name {name!r} is taken by the {e.name!r} object source; choose another --name")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        asset = import_mesh(path, name, labels=labels, parts_dir=parts, scale=scale, category=category,
-                            affordances=_parse_affordances(affordance), mass=mass, density=density, repair=repair,
-                            center=center)
+        try:
+            asset = import_mesh(path, name, labels=labels, parts_dir=parts, scale=scale, category=category,
+                                affordances=_parse_affordances(affordance), mass=mass, density=density,
+                                repair=repair, center=center)
+        except ValidationError as e:
+            raise ObjectImportError(validation_message(e, str(path or parts))) from None
         src = reg.create("objects", "mesh_dir")
         folder = src.add(asset, overwrite=overwrite)
     msgs = [str(w.message) for w in caught]
@@ -158,12 +168,15 @@ def import_(ctx: typer.Context,
 def render(ctx: typer.Context, name: str = typer.Argument(..., help="Object name."),
            out: Path = typer.Option(..., "--out", help="PNG file to write."),
            source: Optional[str] = typer.Option(None, "--source", help="Object source (default: search all)."),
-           size: int = typer.Option(480, "--size", help="Image width and height in pixels."),
-           azimuth: float = typer.Option(-50.0, "--azimuth", help="Camera azimuth, degrees."),
-           elevation: float = typer.Option(30.0, "--elevation", help="Camera elevation, degrees.")):
+           size: int = typer.Option(480, "--size", min=16, max=4096, help="Image width and height in pixels."),
+           azimuth: float = typer.Option(-50.0, "--azimuth", help="Camera azimuth, degrees.",
+                                         callback=finite("--azimuth")),
+           elevation: float = typer.Option(30.0, "--elevation", min=-90.0, max=90.0, help="Camera elevation, "
+                                           "degrees.", callback=finite("--elevation"))):
     """An offscreen image with each part in its own colour (ray cast, no display needed)."""
     from ..objects.render import render_parts, save_png
 
+    check_output_file(out, "--out", (".png",))
     a = _find(ctx, name, source)
     save_png(render_parts(a, size, size, azimuth, elevation), out)
     console.print(f"wrote {out}")
@@ -172,10 +185,12 @@ def render(ctx: typer.Context, name: str = typer.Argument(..., help="Object name
 @objects_app.command("pointcloud")
 def pointcloud(ctx: typer.Context, name: str = typer.Argument(..., help="Object name."),
                out: Path = typer.Option(..., "--out", help="PLY file to write."),
-               views: int = typer.Option(1, "--views", help="Number of depth cameras."),
-               points: int = typer.Option(2048, "--points", help="Number of points."),
-               noise: float = typer.Option(0.0, "--noise", help="Depth noise std-dev, metres."),
-               seed: int = typer.Option(0, "--seed", help="Random seed (cameras, sampling, noise)."),
+               views: int = typer.Option(1, "--views", min=1, max=64, help="Number of depth cameras."),
+               points: int = typer.Option(2048, "--points", min=1, max=10_000_000, help="Number of points."),
+               noise: float = typer.Option(0.0, "--noise", min=0.0, help="Depth noise std-dev, metres.",
+                                           callback=finite("--noise")),
+               seed: int = typer.Option(0, "--seed", min=0, max=2**63 - 1,
+                                        help="Random seed (cameras, sampling, noise)."),
                source: Optional[str] = typer.Option(None, "--source", help="Object source (default: search all)."),
                json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
     """A partial point cloud as depth cameras see it, with part label and view id per point (binary PLY)."""
@@ -183,6 +198,7 @@ def pointcloud(ctx: typer.Context, name: str = typer.Argument(..., help="Object 
 
     from ..objects.pointcloud import partial_point_cloud, write_ply
 
+    check_output_file(out, "--out", (".ply",))
     a = _find(ctx, name, source)
     pc = partial_point_cloud(a, n_points=points, n_views=views, noise_std=noise, seed=seed)
     write_ply(pc, out)

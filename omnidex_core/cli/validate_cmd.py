@@ -8,7 +8,7 @@ import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
-from ._common import console, err_console, print_json
+from ._common import check_dataset_writable, check_writable_dir, console, err_console, print_json
 
 
 def _print_summary(summary: dict) -> None:
@@ -39,7 +39,17 @@ def attach(app: typer.Typer) -> None:
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Validate every grasp not yet validated; write results into the dataset; compare simulators."""
+        from ..objects.paths import CACHE_ENV, cache_root
+        from ..plugins import registry
+        from ..sim.protocols import get_protocol
         from ..sim.validate import validate_dataset, validation_summary
+
+        for p in protocol:
+            get_protocol(p)
+        for name in sim:
+            registry().get("sims", name)
+        check_dataset_writable(path, "DIR")
+        check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
 
         with Progress(TextColumn("validating"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                       TimeRemainingColumn(), console=err_console, disable=json_, transient=False) as bar:

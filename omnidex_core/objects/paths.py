@@ -6,7 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["CACHE_ENV", "OBJECTS_ENV", "cache_root", "objects_root", "atomic_write_bytes"]
+__all__ = ["CACHE_ENV", "OBJECTS_ENV", "cache_root", "objects_root", "atomic_write_bytes", "umask_mode"]
 
 CACHE_ENV = "OMNIDEX_CACHE"
 OBJECTS_ENV = "OMNIDEX_OBJECTS"
@@ -24,12 +24,22 @@ def objects_root() -> Path:
     return Path(env) if env else Path.home() / ".local" / "share" / "omnidex" / "objects"
 
 
+def umask_mode(mode: int = 0o666) -> int:
+    """``mode`` less this process's umask: what ``open()`` (0o666) or ``mkdir()`` (0o777) would create. Temporary
+    files and folders (``tempfile``) are private (0o600 / 0o700); what is renamed into place gets this mode."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mode & ~mask
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename (never half-written)."""
+    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename (never half-written);
+    the file gets the mode a plain ``open()`` would give it (readable by others under the usual umask)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, umask_mode(0o666))
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
         os.replace(tmp, path)

@@ -19,6 +19,7 @@ import numpy as np
 
 from .asset import ObjectAsset, PartInfo
 from .errors import ObjectError
+from .paths import umask_mode
 
 __all__ = ["save_object", "load_object", "check_object_name", "OBJECT_SCHEMA"]
 
@@ -40,6 +41,7 @@ def save_object(asset: ObjectAsset, folder: str | Path, overwrite: bool = False)
         raise ObjectError(f"{folder} already exists; choose another name or overwrite it")
     folder.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".tmp", dir=folder.parent))
+    tmp.chmod(umask_mode(0o777))  # a folder as mkdir() makes it, not tempfile's private one
     try:
         buf = io.BytesIO()
         np.savez(buf, vertices=asset.vertices, faces=asset.faces, face_labels=asset.face_labels)
