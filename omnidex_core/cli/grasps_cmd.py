@@ -24,8 +24,10 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
                                              "of this object and type)."),
            type_: Optional[str] = typer.Option(None, "--type", help="The first grasp of this Feix type (id or "
                                                "name)."),
-           index: int = typer.Option(0, "--index", min=0, help="Which of the grasps --object / --type match "
-                                     "(0 = the first in grasp id order)."),
+           held: bool = typer.Option(False, "--held", help="Only grasps a simulator held (with --object / "
+                                     "--type)."),
+           index: int = typer.Option(0, "--index", min=0, help="Which of the grasps --object / --type / --held "
+                                     "match (0 = the first in grasp id order)."),
            out: Path = typer.Option(..., "--out", "-o", help="PNG file to write.", dir_okay=False),
            views: int = typer.Option(4, "--views", min=1, max=12, help="Cameras around the grasp."),
            width: int = typer.Option(320, "--width", min=16, max=2048, help="Width of one view (pixels)."),
@@ -35,8 +37,8 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
     from ..objects.render import save_png
     from ..render.dataset import DatasetGrasps
 
-    if grasp is not None and (obj is not None or type_ is not None):
-        raise GraspsCommandError("--grasp names one grasp; give it alone, or pick by --object / --type")
+    if grasp is not None and (obj is not None or type_ is not None or held):
+        raise GraspsCommandError("--grasp names one grasp; give it alone, or pick by --object / --type / --held")
     if out.suffix.lower() != ".png":
         raise GraspsCommandError(f"--out {out}: the picture is a PNG file (name it *.png)")
     grasps = DatasetGrasps.open(path)
@@ -51,7 +53,7 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
                 feix = load_taxonomy().get(type_).id
             except OmniDexError as exc:
                 raise GraspsCommandError(f"--type {type_!r}: {exc}") from None
-        matches = grasps.select(obj, feix)
+        matches = grasps.select(obj, feix, held)
         if index >= len(matches):
             raise GraspsCommandError(f"--index {index}: only {len(matches)} grasp(s) match")
         rec = matches[index]

@@ -24,6 +24,26 @@ from . import export_cmd
 from . import grasps_cmd
 from . import report_cmd
 
+
+def _hide_flag_types() -> None:
+    """Typer's rich help writes a value type after every option, flags included (``--json <bool>``); a flag takes
+    no value, so its type cell stays empty (options that take a value keep theirs)."""
+    from typer.core import TyperOption
+
+    shown = TyperOption.display_type_rich
+    if getattr(shown, "flags_hidden", False):
+        return
+
+    def display_type_rich(self, ctx):
+        return None if self.is_flag and self.metavar is None else shown(self, ctx)
+
+    display_type_rich.flags_hidden = True
+    TyperOption.display_type_rich = display_type_rich
+
+
+_hide_flag_types()
+
+
 app = typer.Typer(
     name="omnidex",
     cls=ErrorReportingGroup,

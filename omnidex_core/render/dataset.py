@@ -74,9 +74,13 @@ class DatasetGrasps:
         raise DatasetError(f"{self.store.root}: no grasp {grasp_id!r}; grasp ids look like "
                            f"{self.records[0].grasp_id!r} (omnidex export or the grasps table list them)")
 
-    def select(self, obj: str | None = None, feix_id: int | None = None) -> list[GraspRecord]:
-        """The grasps of object ``obj`` and / or Feix type ``feix_id``, in grasp id order; none is an error that
-        names what the dataset has."""
+    def held(self, rec: GraspRecord) -> bool:
+        """Whether some simulator held the grasp (in any validation table of the dataset)."""
+        return any(ok for _, ok in self.verdicts.get(rec.grasp_id, ()))
+
+    def select(self, obj: str | None = None, feix_id: int | None = None, held: bool = False) -> list[GraspRecord]:
+        """The grasps of object ``obj`` and / or Feix type ``feix_id`` (and, with ``held``, that a simulator
+        held), in grasp id order; none is an error that names what the dataset has."""
         out = self.records
         if obj is not None:
             out = [r for r in out if r.object == obj]
@@ -91,6 +95,11 @@ class DatasetGrasps:
                 where = f" on {obj}" if obj else ""
                 raise DatasetError(f"{self.store.root}: no grasps of type {feix_id}{where}; types: "
                                    f"{', '.join(map(str, have))}")
+        if held:
+            out = [r for r in out if self.held(r)]
+            if not out:
+                raise DatasetError(f"{self.store.root}: none of the {'matching ' if obj or feix_id else ''}grasps "
+                                   "was held in simulation (omnidex validate DIR validates them)")
         return out
 
     def caption(self, rec: GraspRecord) -> str:

@@ -145,7 +145,7 @@ def gallery_grasps(grasps, n: int) -> list:
     queues = []
     for t in sorted(by_type):
         recs = by_type[t]
-        held = [r for r in recs if any(ok for _, ok in grasps.verdicts.get(r.grasp_id, ()))]
+        held = [r for r in recs if grasps.held(r)]
         queues.append(held + [r for r in recs if r not in held])
     out = []
     while len(out) < n and any(queues):

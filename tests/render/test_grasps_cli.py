@@ -36,6 +36,9 @@ def test_render_by_id_and_by_object_and_type(grasp_dataset, tmp_path):
             "--out", tmp_path / "t.png", "--views", "1", "--width", "64", "--height", "48")
     assert r.exit_code == 0, r.output
     assert "u1/0" in r.output and (tmp_path / "t.png").stat().st_size > 500
+    r = run("grasps", "render", grasp_dataset, "--type", "1", "--held", "--out", tmp_path / "h.png", "--views", "1",
+            "--width", "64", "--height", "48")
+    assert r.exit_code == 0 and "u0/0" in r.output, r.output  # u1/1 is of type 1 too, but not validated
 
 
 def test_caption_names_the_semantics_and_the_verdict(grasp_dataset):
@@ -55,6 +58,7 @@ def test_caption_names_the_semantics_and_the_verdict(grasp_dataset):
     (["--type", "no such type"], "--type"),
     (["--grasp", "u0/0", "--type", "1"], "--grasp"),
     (["--type", "1", "--index", "5"], "--index 5: only 2"),
+    (["--type", "2", "--held"], "none of the matching grasps was held"),
 ])
 def test_bad_picks_are_one_line_errors(grasp_dataset, tmp_path, args, message):
     out = tmp_path / "x.png"
