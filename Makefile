@@ -13,12 +13,18 @@ install: $(STAMP)
 # torch is pinned to the CPU build first: an unpinned torch would pull a multi-GB CUDA build. constraints.txt pins
 # the physics and geometry libraries to the versions the README's figures were measured with.
 $(STAMP): pyproject.toml setup.py constraints.txt examples/omnidex-example-hand/pyproject.toml
-	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q torch==2.13.0
-	$(BIN)/python -m pip install -q -c constraints.txt -e ".[all,dev]"
-	$(BIN)/python -m pip install -q -c constraints.txt -e examples/omnidex-example-hand
-	touch $(STAMP)
+	@echo "install [1/5] virtual environment $(VENV)"
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	@echo "install [2/5] pip (upgrade)"
+	@$(BIN)/python -m pip install -q --upgrade pip
+	@echo "install [3/5] torch 2.13.0 (the largest download: minutes on a slow link)"
+	@$(BIN)/python -m pip install -q torch==2.13.0
+	@echo "install [4/5] omnidex and its extras (-e .[all,dev], versions from constraints.txt)"
+	@$(BIN)/python -m pip install -q -c constraints.txt -e ".[all,dev]"
+	@echo "install [5/5] the example hand plugin (examples/omnidex-example-hand)"
+	@$(BIN)/python -m pip install -q -c constraints.txt -e examples/omnidex-example-hand
+	@touch $(STAMP)
+	@echo "installed: $(BIN)/omnidex
 
 test: $(STAMP)
 	OMP_NUM_THREADS=1 MUJOCO_GL=egl $(BIN)/python -m pytest -q
