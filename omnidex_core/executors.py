@@ -22,7 +22,12 @@ def exit_with_parent(parent_pid: int | None = None, poll_s: float = 0.5) -> None
     import sys
     import threading
 
-    parent = os.getppid() if parent_pid is None else parent_pid
+    if parent_pid is None:  # the pool's process (known to a spawned worker even if it has died already)
+        import multiprocessing
+
+        proc = multiprocessing.parent_process()
+        parent_pid = proc.pid if proc is not None else os.getppid()
+    parent = parent_pid
     if sys.platform.startswith("linux"):
         try:
             import ctypes
