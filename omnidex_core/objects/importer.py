@@ -278,10 +278,13 @@ def _merge_shells(mesh: Any, labels: np.ndarray, where: str) -> tuple[Any, np.nd
                                 f"merge them into one closed surface in a mesh editor")
     bodies = len(_shells(merged))
     before = sum(abs(v) for v in volumes)
-    _warn(f"{where}: {len(shells)} closed shells merged into {'one solid' if bodies == 1 else f'{bodies} solids'} "
-          f"by a boolean union ({before * 1e6:.1f} -> {merged.volume * 1e6:.1f} cm^3"
-          + (f", {len(cavities)} cavity shell(s) subtracted" if cavities else "") + ")"
-          + ("; its separate solids move as one rigid body" if bodies > 1 else ""))
+    if bodies + len(cavities) < len(shells):
+        _warn(f"{where}: {len(shells)} closed shells merged into {'one solid' if bodies == 1 else f'{bodies} solids'}"
+              f" by a boolean union ({before * 1e6:.1f} -> {merged.volume * 1e6:.1f} cm^3"
+              + (f", {len(cavities)} cavity shell(s) subtracted" if cavities else "") + ")"
+              + ("; its separate solids move as one rigid body" if bodies > 1 else ""))
+    elif bodies > 1:
+        _warn(f"{where}: the object is {bodies} separate solids; they move as one rigid body")
     return merged, labels[face_id]
 
 

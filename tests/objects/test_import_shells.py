@@ -149,3 +149,13 @@ def test_open_tube_error_says_what_to_do(tmp_path):
             import_mesh(path, "tube")
     msg = str(e.value)
     assert "not watertight" in msg and "open edge" in msg and "--parts" in msg and "Fill" in msg
+
+
+def test_separate_shells_stay_separate_solids(tmp_path):
+    a, b = trimesh.creation.box((0.03, 0.03, 0.03)), trimesh.creation.box((0.03, 0.03, 0.03))
+    b.apply_translation([0.05, 0.0, 0.0])
+    path = tmp_path / "two.obj"
+    trimesh.util.concatenate([a, b]).export(path)
+    asset, msgs = _import(path, "two")
+    assert any("2 separate solids" in m for m in msgs) and not any("merged" in m for m in msgs), msgs
+    assert np.isclose(asset.volume, 2 * 0.03 ** 3) and asset.mesh.body_count == 2

@@ -52,3 +52,9 @@ def test_scaled_import_validates_like_the_prescaled_mesh(tmp_path, monkeypatch, 
     verdicts = {r["grasp_id"]: r["success"] for r in rows}
     assert verdicts["u/cyl_plain"], rows[1]  # the known-good grasp holds on the cylinder at its size
     assert verdicts == {"u/cyl_scaled": True, "u/cyl_plain": True, "u/cyl_old": True}, rows
+
+
+def test_import_help_says_what_scale_means():
+    result = runner.invoke(app, ["objects", "import", "--help"], terminal_width=200)
+    text = " ".join(result.output.replace("│", " ").split())
+    assert result.exit_code == 0 and "get metres" in text and "never scaled again" in text and "--center" in text
