@@ -1,0 +1,35 @@
+"""GraspNet (the paper's OmniDexGraspNet): grasps from a partial point cloud and a language instruction.
+
+    encoders.py   PointCloudEncoder / TextEncoder interfaces (implementations: ``encoders`` plugins)
+    pose.py       PoseCodec: the normalised pose vector of a hand (translation, 6-D rotation, scaled joints)
+    model.py      GraspDiffusion: diffusion transformer, cross-attention to point and text tokens
+    data.py       training rows from DataGen datasets + the Reasoner's descriptions + partial point clouds
+    train.py      training with EMA, checkpoints and exact resume
+    infer.py      sampling, refinement with DataGen's energies, realised semantics, validation
+    evaluate.py   GSR / ACC_FC / ACC_GT / ACC_FA / penetration / diversity and the baselines
+
+Heavy modules (torch, diffusers, sentence-transformers) load on first use.
+"""
+
+from __future__ import annotations
+
+__all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "GraspDiffusion", "ModelConfig",
+           "default_checkpoint"]
+
+_LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
+         "PoseCodec": ".pose", "GraspDiffusion": ".model", "ModelConfig": ".model"}
+
+
+def default_checkpoint(hand: str):
+    """The checkpoint shipped in the package for ``hand`` (may not exist)."""
+    from pathlib import Path
+
+    return Path(__file__).parent / "checkpoints" / f"{hand}.pt"
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

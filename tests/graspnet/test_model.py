@@ -1,0 +1,103 @@
+"""The pose codec, diffusers' schedulers round trip, and the denoiser learning a tiny set."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from omnidex_core.graspnet.model import Condition, GraspDiffusion, ModelConfig, make_scheduler
+from omnidex_core.graspnet.pose import PoseCodec
+from omnidex_core.plugins import registry
+
+
+@pytest.fixture(scope="module")
+def leap():
+    return registry().create("hands", "leap")
+
+
+def _random_qpos(hand, n, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    pos = (torch.rand(n, 3, generator=g) - 0.5) * 0.3
+    quat = torch.nn.functional.normalize(torch.randn(n, 4, generator=g, dtype=torch.float64), dim=1)
+    quat = quat * torch.sign(quat[:, :1])
+    q = hand.random_q(n, g).double()
+    return torch.cat([pos.double(), quat, q], 1)
+
+
+def test_codec_round_trip_and_layout(leap):
+    codec = PoseCodec(leap)
+    assert codec.dim == 12 + 3 * leap.n_dof == 60
+    g = _random_qpos(leap, 8)
+    sq = g.clone()
+    sq[:, 7:] = leap.clamp((g[:, 7:] + 0.05).float()).double()
+    pre = _random_qpos(leap, 8, seed=1)
+    pre[:, 3:7] = g[:, 3:7]
+    centre = torch.randn(8, 3, dtype=torch.float64) * 0.02
+    x = codec.encode(pre, g, sq, centre)
+    assert x.shape == (8, 60)
+    j = x[:, codec.slices["joints"]]
+    assert j.min() >= -1 - 1e-9 and j.max() <= 1 + 1e-9  # joints scaled by the hand's limits
+    d = codec.decode(x, centre)
+    for got, want in zip(d, (pre, g, sq)):
+        assert torch.allclose(got[:, :3], want[:, :3], atol=1e-9)
+        assert torch.allclose(got[:, 7:], want[:, 7:], atol=1e-9)
+        # quaternions up to sign
+        assert torch.allclose((got[:, 3:7] * want[:, 3:7]).sum(1).abs(), torch.ones(8, dtype=torch.float64),
+                              atol=1e-9)
+
+
+@pytest.mark.parametrize("sampler", ["ddim", "dpm"])
+def test_scheduler_round_trip(sampler):
+    """Noise a pose to the last training step with the DDPM scheduler; a 10-step sampler fed the exact noise
+    comes back to it."""
+    cfg = ModelConfig(hand="leap", pose_dim=60)
+    ddpm = make_scheduler("ddpm", cfg)
+    x0 = torch.rand(5, 60, dtype=torch.float64) * 2 - 1
+    noise = torch.randn(5, 60, dtype=torch.float64)
+    T = cfg.train_timesteps - 1
+    xt = ddpm.add_noise(x0, noise, torch.full((5,), T))
+    sch = make_scheduler(sampler, cfg)
+    sch.set_timesteps(10)
+    assert len(sch.timesteps) == 10 and int(sch.timesteps[0]) == T
+    ab = ddpm.alphas_cumprod.double()
+    x = xt
+    for t in sch.timesteps:
+        a = ab[int(t)]
+        eps = (x - a.sqrt() * x0) / (1 - a).sqrt()  # the exact noise of the current sample
+        x = sch.step(eps, t, x).prev_sample
+    assert torch.allclose(x, x0, atol=1e-4)
+
+
+def test_tiny_set_overfits():
+    torch.manual_seed(0)
+    cfg = ModelConfig(hand="leap", pose_dim=12, d_model=64, layers=2, heads=4, pose_tokens=2, p_uncond=0.0,
+                      point_encoder_config={"dim": 32, "hidden": 32, "n_tokens": 4})
+    model = GraspDiffusion(cfg)
+    g = torch.Generator().manual_seed(0)
+    x0 = torch.rand(4, 12, generator=g) * 1.6 - 0.8
+    pts = torch.randn(4, 128, 3, generator=g) * 0.05
+    texts = ["pinch the handle with thumb and index", "wrap the body with the whole hand",
+             "press the trigger with the index finger", "lift the lid with three fingers"]
+    opt = torch.optim.Adam(model.parameters(), lr=2e-3)
+    sch = make_scheduler("ddpm", cfg)
+    losses = []
+    for step in range(600):
+        cond = model.condition(None, texts, point_tokens=model.encode_points(pts))
+        loss = model.loss(x0.repeat(4, 1), cond.repeat(1).cat(cond).cat(cond).cat(cond), sch, generator=g)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(float(loss.detach()))
+    assert np.mean(losses[-40:]) < 0.3 * np.mean(losses[:40])
+    model.eval()
+    with torch.no_grad():
+        cond = model.condition(pts, texts).repeat(4)
+        out = model.sample(cond, steps=10, guidance=0.0, generator=torch.Generator().manual_seed(1))
+    target = x0.repeat_interleave(4, 0)
+    err = (out - target).norm(dim=1)
+    spread = torch.cdist(x0, x0)[~torch.eye(4, dtype=torch.bool)].min()
+    nearest = torch.cdist(out, x0).argmin(1)
+    # the samples land on the training pose their instruction was paired with
+    assert float((nearest == torch.arange(4).repeat_interleave(4)).float().mean()) >= 0.75, (nearest, err)
+    assert float(err.median()) < 0.25 * float(spread), (err, spread)
