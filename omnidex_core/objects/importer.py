@@ -271,8 +271,7 @@ def _merge_shells(mesh: Any, labels: np.ndarray, where: str) -> tuple[Any, np.nd
     if union.status() != manifold3d.Error.NoError or union.is_empty():
         raise ObjectImportError(f"{where}: the union of its {len(shells)} closed shells failed ({union.status()}); "
                                 f"merge them into one closed surface in a mesh editor")
-    merged, face_id = as_trimesh(union)
-    merged.merge_vertices()
+    merged, face_id = as_trimesh(union)  # manifold's output shares its vertices: no merging (it could pinch)
     if not merged.is_watertight or merged.volume <= 0:
         raise ObjectImportError(f"{where}: the union of its {len(shells)} closed shells is not a closed surface; "
                                 f"merge them into one closed surface in a mesh editor")

@@ -159,3 +159,28 @@ def test_separate_shells_stay_separate_solids(tmp_path):
     asset, msgs = _import(path, "two")
     assert any("2 separate solids" in m for m in msgs) and not any("merged" in m for m in msgs), msgs
     assert np.isclose(asset.volume, 2 * 0.03 ** 3) and asset.mesh.body_count == 2
+
+
+@pytest.mark.parametrize("file", ["duck_vhacd.obj", "teddy2_VHACD_CHs.obj"])
+def test_pybullet_convex_hull_sets_import_with_the_right_sign(tmp_path, file):
+    """Public V-HACD outputs (pybullet_data: the duck's 5 shells, the teddy's 15), imported at 10-20 cm."""
+    pybullet_data = pytest.importorskip("pybullet_data")
+    from pathlib import Path
+
+    path = Path(pybullet_data.getDataPath()) / file
+    raw = trimesh.load(path, force="mesh", process=False)
+    shells = raw.split(only_watertight=False)
+    scale = 0.15 / float(raw.extents.max())
+    asset, msgs = _import(path, file.split(".")[0].lower(), scale=scale)
+    assert any("closed shells merged" in m for m in msgs), msgs
+    pts = np.random.default_rng(1).uniform(asset.bounds[0], asset.bounds[1], (3000, 3))
+    inside = np.zeros(len(pts), bool)
+    for s in shells:
+        s.merge_vertices()
+        s.apply_scale(scale)
+        inside |= s.contains(pts)
+    depth = trimesh.proximity.closest_point(asset.mesh, pts)[1]
+    deep = pts[inside & (depth > 0.003)]
+    assert len(deep) > 100
+    d = asset.sdf(resolution=48).distance(torch.as_tensor(deep, dtype=torch.float32)).numpy()
+    assert (d < 0).all(), f"{(d >= 0).mean():.1%} of the points 3 mm inside the shells have a positive distance"
