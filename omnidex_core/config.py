@@ -36,7 +36,8 @@ DEVICES: tuple[str, ...] = get_args(Device)
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, validate_by_name=True,
+                              serialize_by_alias=True)
 
 
 class EncodersConfig(_Strict):
@@ -54,6 +55,16 @@ class StackConfig(_Strict):
     encoders: EncodersConfig = Field(default_factory=EncodersConfig)
     seed: int = Field(0, ge=0, le=SEED_MAX, description="global random seed")
     device: Device = Field("auto", description="torch device; auto = cuda if present")
+    # job settings: the flags of ``omnidex generate`` / ``validate`` / ``ablate`` by name (cli/job_settings.py);
+    # ``validate_`` is the [validate] table (``validate`` is a pydantic method name)
+    generate: dict[str, Any] = Field(default_factory=dict, description="omnidex generate's flags (flags win)")
+    validate_: dict[str, Any] = Field(default_factory=dict, alias="validate",
+                                      description="omnidex validate's flags (flags win)")
+    ablate: dict[str, Any] = Field(default_factory=dict, description="omnidex ablate's flags (flags win)")
+
+    def job_table(self, command: str) -> dict[str, Any]:
+        """The config table of a job command (``generate``, ``validate``, ``ablate``)."""
+        return dict(getattr(self, "validate_" if command == "validate" else command))
 
     def torch_device(self) -> str:
         """The torch device the ``device`` setting names on this machine (:func:`resolve_device`)."""
@@ -136,13 +147,13 @@ def _allowed_keys(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
         if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
             return []
         model = ann
-    return sorted(model.model_fields)
+    return sorted(f.alias or name for name, f in model.model_fields.items())
 
 
 def _format_validation_error(err: ValidationError, source: str, override_keys: set[str] = frozenset()) -> str:
     """One line naming, per error, the file or ``--set`` that gave the key, the key and what is allowed."""
     where = lambda loc: "--set" if ".".join(map(str, loc)) in override_keys else source  # noqa: E731
-    return validation_message(err, where, lambda loc: _allowed_keys(StackConfig, loc))
+    return validation_message(err, where, lambda loc: _allowed_keys(StackConfig, loc), model=StackConfig)
 
 
 def resolve_config_path(path: str | os.PathLike[str] | None) -> Path | None:

@@ -88,10 +88,33 @@ class ResponseInvalidError(ReasonerError):
     """A backend's answer is not JSON or does not fit the agent's schema (after the one repair request)."""
 
 
-def _allowed(error: dict[str, Any]) -> str:
-    """What a pydantic error says is allowed, from its context (``ge``, ``gt``, ``le``, ``lt``, ``expected``)."""
-    ctx = error.get("ctx") or {}
-    bounds = [f"{sym} {ctx[k]}" for k, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if k in ctx]
+_BOUNDS = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+
+
+def _field_bounds(model: Any, loc: tuple) -> dict[str, Any]:
+    """The numeric bounds (``gt``, ``ge``, ``lt``, ``le``) of the field of pydantic ``model`` at ``loc``."""
+    field = None
+    for part in loc:
+        fields = getattr(model, "model_fields", None)
+        if not fields or str(part) not in fields:
+            return {}
+        field = fields[str(part)]
+        model = field.annotation
+    out: dict[str, Any] = {}
+    for meta in getattr(field, "metadata", []):
+        for k, _ in _BOUNDS:
+            if getattr(meta, k, None) is not None:
+                out[k] = getattr(meta, k)
+    return out
+
+
+def _allowed(error: dict[str, Any], model: Any = None) -> str:
+    """What a pydantic error says is allowed, from its context (``ge``, ``gt``, ``le``, ``lt``, ``expected``) and,
+    given the ``model``, the field's whole range (pydantic names only the bound that was crossed)."""
+    ctx = dict(error.get("ctx") or {})
+    if model is not None and any(k in ctx for k, _ in _BOUNDS):
+        ctx.update(_field_bounds(model, tuple(error.get("loc", ()))))
+    bounds = [f"{sym} {ctx[k]}" for k, sym in _BOUNDS if k in ctx]
     if bounds:
         return "must be " + " and ".join(bounds)
     if "expected" in ctx:
@@ -108,13 +131,14 @@ def _shown(value: Any, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def validation_message(exc: Any, source: Any, allowed_keys: Any = None) -> str:
+def validation_message(exc: Any, source: Any, allowed_keys: Any = None, model: Any = None) -> str:
     """One line for a pydantic ``ValidationError``: ``SOURCE: KEY: WHAT IS ALLOWED (got VALUE)`` per error,
     joined by "; ".
 
     ``source`` names where the values came from (a file, a flag such as ``--optim``), or is a function of an
     error's location giving that; ``allowed_keys(loc)``, when given, lists the keys valid at an unknown key's
-    place (``loc`` the error's location)."""
+    place (``loc`` the error's location); ``model``, the pydantic model validated, lets a bound error name the
+    field's whole range."""
     lines = []
     where = source if callable(source) else (lambda loc: source)
     for e in exc.errors():
@@ -126,5 +150,5 @@ def validation_message(exc: Any, source: Any, allowed_keys: Any = None) -> str:
         elif e.get("type") == "missing":
             lines.append(f"{source}: {key}: a value is required")
         else:
-            lines.append(f"{source}: {key}: {_allowed(e)} (got {_shown(e.get('input'))})")
+            lines.append(f"{source}: {key}: {_allowed(e, model)} (got {_shown(e.get('input'))})")
     return "; ".join(lines) if lines else f"{source}: invalid"

@@ -71,7 +71,7 @@ def _parse_fields(items: list[str] | None, model: type, option: str, example: st
     try:
         checked = model(**out)
     except ValidationError as e:
-        raise GenerateError(validation_message(e, option)) from None
+        raise GenerateError(validation_message(e, option, model=model)) from None
     return checked.model_dump(include=set(out))  # the fields' own types (vote_hold_designated=0 -> False)
 
 
@@ -224,10 +224,45 @@ def _job_config(out: Path, **fields):
     try:
         cfg = GenerateConfig(**fields)
     except ValidationError as e:
-        raise GenerateError(validation_message(e, "generation job")) from None
+        raise GenerateError(validation_message(e, "generation job", model=GenerateConfig)) from None
+    from ..dataset import DatasetStore
+
+    DatasetStore.check_resume(out, seed=cfg.seed, stack={"hand": cfg.hand, "sim": cfg.sim},
+                              params=cfg.model_dump(mode="json"), param_defaults=GenerateConfig.defaults())
     check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
     check_job(cfg, out)
     return cfg
+
+
+#: generate's flags that say how a job runs, not what it makes (the ones --from-manifest takes)
+RUN_FLAGS = ("out", "workers", "executor", "ray_address", "group", "json", "from_manifest")
+
+
+def _only_run_flags(ctx: typer.Context) -> None:
+    """With --from-manifest the job is the manifest's: a job flag on the command line is an error naming it."""
+    from .job_settings import setting_key
+
+    given = [p.opts[0] for p in ctx.command.params if (k := setting_key(p)) and k not in RUN_FLAGS
+             and getattr(ctx.get_parameter_source(p.name), "name", "") == "COMMANDLINE"]
+    if given:
+        raise GenerateError(f"--from-manifest reruns the recorded job; drop {', '.join(given)} (or --from-manifest)")
+
+
+def _job_from_manifest(path: Path, out: Path):
+    """The job a dataset manifest records (its ``params``: the resolved ``GenerateConfig``), checked as a job from
+    flags is."""
+    from ..dataset.store import MANIFEST_NAME, DatasetStore
+
+    folder = path if path.is_dir() else path.parent
+    if not path.is_dir() and path.name != MANIFEST_NAME:
+        raise GenerateError(f"--from-manifest {path}: expected a dataset's {MANIFEST_NAME} (or its folder)")
+    try:
+        params = DatasetStore.open(folder).manifest.params
+    except OmniDexError as exc:
+        raise GenerateError(f"--from-manifest {path}: {exc}") from None
+    if not params:
+        raise GenerateError(f"--from-manifest {path}: the manifest records no generation job (params is empty)")
+    return _job_config(out, **params)
 
 
 def _progress_bar(label: str, disable: bool):
@@ -307,6 +342,11 @@ def attach(app: typer.Typer) -> None:
                                                    "datagen.states.StatesConfig), OPPOSITION.squeeze_force=VALUE "
                                                    "for one opposition, e.g. --states pad.squeeze_force=4."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
+        from_manifest: Optional[Path] = typer.Option(None, "--from-manifest", help="Rerun the job a dataset's "
+                                                     "manifest.json records (hand, objects, types, seed, every "
+                                                     "setting) into --out; only --out and the flags of how it "
+                                                     "runs (--workers, --executor, --ray-address, --group, --json) "
+                                                     "go with it."),
     ):
         """Generate a grasp dataset (resumable: re-running skips finished units)."""
         from ..datagen.settings import METHODS, PART_PLANS
@@ -315,6 +355,8 @@ def attach(app: typer.Typer) -> None:
         st = state(ctx)
         stack = st.config()
         check_output_dir(out, "--out")
+        if from_manifest is not None:
+            _only_run_flags(ctx)
         hand = hand or stack.hand
         st.registry.get("hands", hand)
         if method not in METHODS:
@@ -330,12 +372,15 @@ def attach(app: typer.Typer) -> None:
             st.registry.get("sims", sim)
         if settle and sim is None:
             raise GenerateError("--settle needs a simulator to settle the grasps in; drop --sim none (or --settle)")
-        cfg = _job_config(out, hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
-                          per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
-                          method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
-                          part_plan=part_plan, object_sdf=object_sdf,
-                          optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
-                          sampler=sampler_settings(contacts, initial), states=parse_states(states))
+        if from_manifest is not None:
+            cfg = _job_from_manifest(from_manifest, out)
+        else:
+            cfg = _job_config(out, hand=hand, objects=resolve_objects(objects), types=resolve_types(types, hand),
+                              per_type=per_type, batch=batch, seed=stack.seed if seed is None else seed,
+                              method=method, sim=sim, protocol=protocol, settle=settle, balance_parts=balance_parts,
+                              part_plan=part_plan, object_sdf=object_sdf,
+                              optim=optim_settings(steps, parse_weights(weight), parse_optim(optim)),
+                              sampler=sampler_settings(contacts, initial), states=parse_states(states))
         run = _run(out, cfg, executor, workers, ray_address, json_, "generating", stack.torch_device(), group)
         summary = {"schema": 1, "dataset": str(out), "units_done": run.units_done, "units_failed": run.failed_units,
                    "units_already_done": run.units_skipped_existing, "grasps": run.grasps,

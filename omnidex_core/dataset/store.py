@@ -138,25 +138,41 @@ class DatasetStore:
         want = Manifest(seed=seed, stack=dict(stack or {}), params=dict(params or {}))
         if (root / MANIFEST_NAME).exists():
             store = cls.open(root)
-            have = store.manifest
-            # Compare through JSON so tuples/lists and int/float spellings match what is on disk.
-            as_json = lambda v: json.loads(json.dumps(v, default=str))  # noqa: E731
-            for name in ("seed", "stack", "params"):
-                a, b = as_json(getattr(have, name)), as_json(getattr(want, name))
-                if name == "params" and param_defaults and isinstance(a, dict):
-                    a = {**{k: v for k, v in as_json(dict(param_defaults)).items() if k in b}, **a}
-                if a != b:
-                    keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k)) \
-                        if isinstance(a, dict) and isinstance(b, dict) else []
-                    what = f" in {', '.join(keys)}" if keys else ""
-                    raise DatasetError(
-                        f"{root / MANIFEST_NAME}: cannot resume, {name} differs{what} (dataset has {a!r}, this "
-                        f"run asks for {b!r}); use a new output directory")
+            cls._check_resume(store, want, param_defaults)
             store.repair()  # corrupt parts count as not done: this run writes them again
             return store
         root.mkdir(parents=True, exist_ok=True)
         _atomic_write_text(root / MANIFEST_NAME, want.model_dump_json(indent=2))
         return cls(root, want)
+
+    @classmethod
+    def check_resume(cls, root: str | os.PathLike[str], *, seed: int = 0, stack: Mapping[str, Any] | None = None,
+                     params: Mapping[str, Any] | None = None, param_defaults: Mapping[str, Any] | None = None
+                     ) -> None:
+        """Raise the ``DatasetError`` that ``create`` would for a dataset at ``root`` that this job cannot resume;
+        nothing when there is no dataset there yet. Writes nothing (a command checks it before it starts)."""
+        if (Path(root) / MANIFEST_NAME).exists():
+            cls._check_resume(cls.open(root), Manifest(seed=seed, stack=dict(stack or {}), params=dict(params or {})),
+                              param_defaults)
+
+    @staticmethod
+    def _check_resume(store: DatasetStore, want: Manifest, param_defaults: Mapping[str, Any] | None) -> None:
+        have = store.manifest
+        # Compare through JSON so tuples/lists and int/float spellings match what is on disk.
+        as_json = lambda v: json.loads(json.dumps(v, default=str))  # noqa: E731
+        for name in ("seed", "stack", "params"):
+            a, b = as_json(getattr(have, name)), as_json(getattr(want, name))
+            if name == "params" and param_defaults and isinstance(a, dict):
+                a = {**{k: v for k, v in as_json(dict(param_defaults)).items() if k in b}, **a}
+            if a == b:
+                continue
+            if isinstance(a, dict) and isinstance(b, dict):
+                keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+                what = "in " + ", ".join(f"{k} (dataset {a.get(k)!r}, this run {b.get(k)!r})" for k in keys)
+            else:
+                what = f"(dataset {a!r}, this run {b!r})"
+            raise DatasetError(f"{store.root / MANIFEST_NAME}: cannot resume, {name} differ {what}; use a new "
+                               "output directory, or the dataset's own parameters")
 
     @classmethod
     def open(cls, root: str | os.PathLike[str]) -> DatasetStore:
