@@ -23,6 +23,7 @@ from . import datagen_cmd
 from . import export_cmd
 from . import grasps_cmd
 from . import report_cmd
+from .job_settings import JOB_COMMANDS, job_default_map
 
 
 def _hide_flag_types() -> None:
@@ -71,6 +72,11 @@ def root(
                                  help="Print the version and exit."),
 ) -> None:
     ctx.obj = State(config_path=config, overrides=list(set_))
+    if ctx.invoked_subcommand in JOB_COMMANDS:  # the config file's [generate] / [validate] / [ablate] table
+        st = ctx.obj
+        ctx.default_map = {ctx.invoked_subcommand: job_default_map(
+            ctx, st.config().job_table(ctx.invoked_subcommand), ctx.invoked_subcommand,
+            str(st.config_file or "--set"))}
 
 
 plugins_cmd.attach(app)
