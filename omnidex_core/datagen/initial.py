@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
+from ..hands.rotation import axis_angle_to_matrix, rotation_between
 from .configuration import DataGenError, joint_fingers
 from .settings import InitialSamplerConfig
 from .types import GraspConfiguration, InitialPoses, PrimaryContacts
@@ -121,31 +122,6 @@ def collision_count(hand: "HandModel", sdf, points_world: torch.Tensor, point_li
     inside = _inside(sdf, points_world, margin).to(points_world.dtype)
     onehot = torch.nn.functional.one_hot(point_link, len(hand.meta.link_names)).to(points_world.dtype)
     return ((inside @ onehot) > 0).sum(-1)
-
-
-def _rotation_between(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """Rotations (..., 3, 3) taking unit vectors a to unit vectors b (180 degrees about a perpendicular axis
-    when they are opposite)."""
-    v = torch.linalg.cross(a, b, dim=-1)
-    c = (a * b).sum(-1, keepdim=True)
-    s = v.norm(dim=-1, keepdim=True)
-    # axis: v/|v|, or any perpendicular to a when a ~ -b or a ~ b
-    helper = torch.where(a[..., :1].abs() < 0.9, torch.tensor([1.0, 0, 0], dtype=a.dtype, device=a.device),
-                         torch.tensor([0, 1.0, 0], dtype=a.dtype, device=a.device))
-    perp = torch.nn.functional.normalize(torch.linalg.cross(a, helper, dim=-1), dim=-1)
-    axis = torch.where(s > 1e-6, v / s.clamp_min(1e-12), perp)
-    angle = torch.atan2(s, c)[..., 0]
-    return _axis_angle(axis, angle)
-
-
-def _axis_angle(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
-    """Rodrigues: unit axis (..., 3), angle (...,) -> (..., 3, 3)."""
-    x, y, z = axis.unbind(-1)
-    zero = torch.zeros_like(x)
-    K = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], -1).reshape(*axis.shape[:-1], 3, 3)
-    s, c = torch.sin(angle)[..., None, None], torch.cos(angle)[..., None, None]
-    eye = torch.eye(3, dtype=axis.dtype, device=axis.device).expand_as(K)
-    return eye + s * K + (1 - c) * (K @ K)
 
 
 class _Plan:
@@ -283,9 +259,9 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
         q = torch.where(act, plan.q_grid[kj] + cfg.joint_noise * randn(M, 1, hand.n_dof), q_idle[:, None])
         q = hand.clamp(q.reshape(M * J, -1)).reshape(M, J, -1)
         # rotation: axis -> v, then K stratified rolls about v
-        R0 = _rotation_between(plan.axis[kj], v[:, None].expand(M, J, 3))  # (M, J, 3, 3)
+        R0 = rotation_between(plan.axis[kj], v[:, None].expand(M, J, 3))  # (M, J, 3, 3)
         theta = (rand(M, 1) + torch.arange(K, dtype=dt, device=dev)[None]) * (2 * math.pi / K)  # (M, K)
-        Rr = _axis_angle(v[:, None].expand(M, K, 3), theta)  # (M, K, 3, 3)
+        Rr = axis_angle_to_matrix(v[:, None].expand(M, K, 3), theta)  # (M, K, 3, 3)
         R = Rr[:, None] @ R0[:, :, None]  # (M, J, K, 3, 3)
         anchor_w = c if not plan.palm else c - v * (0.5 * s + cfg.clearance)[:, None]
         t = anchor_w[:, None, None] - (R @ plan.anchor[kj][:, :, None, :, None])[..., 0]  # (M, J, K, 3)

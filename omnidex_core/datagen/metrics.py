@@ -68,6 +68,7 @@ import numpy as np
 import torch
 from pydantic import BaseModel, ConfigDict, Field
 
+from ..hands.rotation import quat_mean, quat_mul, quat_to_rotvec
 from .settings import MetricsConfig
 
 __all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
@@ -183,33 +184,7 @@ def type_distribution(grasps_df, type_ids: Sequence[int], source: Literal["inten
     return mass, unassigned
 
 
-# -- rotations ---------------------------------------------------------------------------------------------------
-def _quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    aw, ax, ay, az = a.unbind(-1)
-    bw, bx, by, bz = b.unbind(-1)
-    return torch.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                        aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw], -1)
-
-
-def quat_to_rotvec(q: torch.Tensor) -> torch.Tensor:
-    """Unit quaternions (N, 4) wxyz -> rotation vectors (N, 3) = axis * angle, angle in [0, pi]."""
-    q = torch.nn.functional.normalize(q, dim=-1)
-    q = torch.where(q[..., :1] < 0, -q, q)
-    v = q[..., 1:]
-    s = v.norm(dim=-1, keepdim=True)
-    angle = 2.0 * torch.atan2(s, q[..., :1])
-    scale = torch.where(s > 1e-8, angle / s.clamp_min(1e-12), 2.0 / q[..., :1].clamp_min(1e-12))
-    return v * scale
-
-
-def quat_mean(q: torch.Tensor) -> torch.Tensor:
-    """Markley mean of unit quaternions (N, 4): the principal eigenvector of sum q q^T (sign-invariant)."""
-    q = torch.nn.functional.normalize(q, dim=-1)
-    _, vecs = torch.linalg.eigh(q.T @ q)
-    m = vecs[:, -1]
-    return m if m[0] >= 0 else -m
-
-
+# -- pose features ---------------------------------------------------------------------------------------------------
 def _qpos(grasps_df, state: str) -> list[np.ndarray]:
     return [np.asarray(v, dtype=float).reshape(-1) for v in grasps_df[f"{state}_qpos"]]
 
@@ -242,7 +217,7 @@ def pose_std(grasps_df, state: str = "grasp") -> PoseSTD:
             quat = torch.nn.functional.normalize(x[:, 3:7], dim=-1)
             mean = quat_mean(quat)
             conj = mean * torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=torch.float64)
-            rel = quat_to_rotvec(_quat_mul(conj.expand_as(quat), quat))
+            rel = quat_to_rotvec(quat_mul(conj.expand_as(quat), quat))
             tr.append(float(x[:, :3].std(dim=0, unbiased=True).mean()) * 100.0)
             rot.append(float(rel.std(dim=0, unbiased=True).mean()))
             if x.shape[1] > 7:

@@ -81,7 +81,7 @@ def prior_components(hand: "HandModel", asset: "ObjectAsset", grasp_type: Any, p
     poses drawn with ``seed``; None when the sampler finds no admissible start on the part."""
     from .initial import sample_starts
     from .semantics import affordance_votes, contact_map, part_counts
-    from .states import rotmat_to_quat_wxyz
+    from ..hands.rotation import rotmat_to_quat_wxyz
 
     try:
         _, _, init = sample_starts(hand, asset, grasp_type, n, np.random.default_rng(seed), part=part,

@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING, Iterable
 import numpy as np
 import torch
 
+from ..hands.rotation import quat_wxyz_to_rotmat
 from .energies import penetration_hand_into_object
-from .states import quat_wxyz_to_rotmat
 from .types import GraspBatch, RealisedSemantics
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -31,10 +31,10 @@ from typing import TYPE_CHECKING, Iterable
 import numpy as np
 import torch
 
+from ..hands.rotation import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from ..sim import GraspStates, HandPose, Pose
 from ..sim.protocols import FCProtocol
 from .semantics import intent_realised
-from .states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from .types import GraspBatch, RealisedSemantics
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 
 import torch
 
+from ..hands.rotation import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from .energies import hand_object_depth, nearest_by_spheres, object_sdf, region_contacts, region_point_index
 from .settings import StatesConfig
 from .types import GraspBatch, OptimResult
@@ -37,32 +38,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",
            "contact_step", "contact_jacobian", "balanced_forces", "force_squeeze", "cone_squeeze", "press_targets"]
-
-
-def rotmat_to_quat_wxyz(R: torch.Tensor) -> torch.Tensor:
-    """Rotation matrices (B, 3, 3) -> unit quaternions (B, 4) w, x, y, z with w >= 0 (batched, no branches)."""
-    m = R
-    t = torch.stack([1 + m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2], 1 + m[:, 0, 0] - m[:, 1, 1] - m[:, 2, 2],
-                     1 - m[:, 0, 0] + m[:, 1, 1] - m[:, 2, 2], 1 - m[:, 0, 0] - m[:, 1, 1] + m[:, 2, 2]], 1)
-    k = t.argmax(1)
-    cands = torch.stack([
-        torch.stack([t[:, 0], m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], 1),
-        torch.stack([m[:, 2, 1] - m[:, 1, 2], t[:, 1], m[:, 0, 1] + m[:, 1, 0], m[:, 0, 2] + m[:, 2, 0]], 1),
-        torch.stack([m[:, 0, 2] - m[:, 2, 0], m[:, 0, 1] + m[:, 1, 0], t[:, 2], m[:, 1, 2] + m[:, 2, 1]], 1),
-        torch.stack([m[:, 1, 0] - m[:, 0, 1], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1], t[:, 3]], 1),
-    ], 1)  # (B, 4 candidates, 4)
-    q = cands[torch.arange(len(k), device=k.device), k]
-    q = torch.nn.functional.normalize(q, dim=-1)
-    return torch.where(q[:, :1] < 0, -q, q)
-
-
-def quat_wxyz_to_rotmat(q: torch.Tensor) -> torch.Tensor:
-    """Quaternions (B, 4) w, x, y, z -> rotation matrices (B, 3, 3)."""
-    w, x, y, z = torch.nn.functional.normalize(q, dim=-1).unbind(-1)
-    return torch.stack([
-        torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        torch.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        torch.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
 
 
 def to_qpos(wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor) -> torch.Tensor:

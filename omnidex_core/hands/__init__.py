@@ -13,12 +13,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from .annotation import (REGION_KINDS, REQUIRED_POSES, HandAnnotation, dump_annotation, load_annotation,
+from .annotation import (HAND_REGION_KINDS, REQUIRED_POSES, HandAnnotation, dump_annotation, load_annotation,
                          parse_annotation)
 from .errors import AnnotationError, HandDescriptionError, HandError, HandShapeError
 
 __all__ = [
-    "HandAnnotation", "load_annotation", "parse_annotation", "dump_annotation", "REGION_KINDS", "REQUIRED_POSES",
+    "HandAnnotation", "load_annotation", "parse_annotation", "dump_annotation", "HAND_REGION_KINDS", "REQUIRED_POSES",
     "HandError", "HandDescriptionError", "AnnotationError", "HandShapeError",
     "HandModel", "HandState", "HandMeta", "ContactRegion", "load_hand",
     "HandDescription", "load_description", "generate_assets", "HandAssets",

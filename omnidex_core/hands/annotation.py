@@ -67,6 +67,7 @@ from typing import Any, Literal, Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from ..taxonomy.vocab import HAND_REGION_KINDS, HandRegionKind, Opposition
 from .errors import AnnotationError
 
 __all__ = [
@@ -83,14 +84,12 @@ __all__ = [
     "Gains",
     "PDGains",
     "SimParams",
-    "REGION_KINDS",
+    "HAND_REGION_KINDS",
     "REQUIRED_POSES",
     "load_annotation",
     "dump_annotation",
 ]
 
-#: Kinds of contact region, in the order used for region-kind ids.
-REGION_KINDS: tuple[str, ...] = ("pad", "tip", "side", "palm")
 #: Canonical poses every hand must name.
 REQUIRED_POSES: tuple[str, ...] = ("open", "pad_pregrasp", "side_pregrasp", "power_pregrasp")
 
@@ -234,7 +233,7 @@ class ContactRegionSpec(_Strict):
     """One contact region on one link: explicit ``points``+``normals`` (link frame) or one parametric shape."""
 
     link: str
-    kind: Literal["pad", "tip", "side", "palm"]
+    kind: HandRegionKind
     name: str | None = None
     points: list[Vec3] | None = None
     normals: list[Vec3] | None = None
@@ -317,7 +316,7 @@ class DataGenHints(_Strict):
     weights: dict[str, float | bool] = Field(default_factory=dict, description="energy weights "
                                              "(omnidex_core.datagen.energies.EnergyWeights fields) used for this "
                                              "hand unless the job sets them")
-    weights_by_opposition: dict[Literal["pad", "side", "palm"], dict[str, float | bool]] = Field(
+    weights_by_opposition: dict[Opposition, dict[str, float | bool]] = Field(
         default_factory=dict, description="weights for the grasps of one opposition over ``weights`` (a weight the "
         "job sets overrides these too)")
     states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings "

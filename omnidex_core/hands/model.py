@@ -20,7 +20,7 @@ from typing import Any, Sequence
 import numpy as np
 import torch
 
-from .annotation import REGION_KINDS, HandAnnotation
+from .annotation import HAND_REGION_KINDS, HandAnnotation
 from .description import HandDescription, load_description
 from .errors import HandShapeError
 from .geometry import (_primitive_distance, covering_spheres, edge_samples, hull_distance_torch, hull_table,
@@ -75,7 +75,7 @@ class HandState:
     contact_region: torch.Tensor  # (R,) long: index into HandMeta.regions
     contact_finger: torch.Tensor  # (R,) long: finger index, -1 for palm
     contact_link: torch.Tensor  # (R,) long: link index
-    contact_kind: torch.Tensor  # (R,) long: index into REGION_KINDS
+    contact_kind: torch.Tensor  # (R,) long: index into HAND_REGION_KINDS
     sphere_centers: torch.Tensor  # (B, S, 3) self-collision spheres
     sphere_radii: torch.Tensor  # (S,)
     sphere_link: torch.Tensor  # (S,) long
@@ -211,7 +211,7 @@ class HandModel:
             c_nrm.append(nr)
             c_meta.append(np.stack([np.full(len(p), i), np.full(len(p), fingers.index(fin) if fin else -1),
                                     np.full(len(p), self._link_index[r.link]),
-                                    np.full(len(p), REGION_KINDS.index(r.kind))], 1))
+                                    np.full(len(p), HAND_REGION_KINDS.index(r.kind))], 1))
 
         # Self-collision spheres.
         sph_c, sph_r, sph_l = [], [], []

@@ -2,8 +2,9 @@
 
 The words are the ones the hand annotations use (``omnidex_core.hands.annotation``): fingers ``thumb``, ``index``,
 ``middle``, ``ring``, ``little``; link roles ``proximal``, ``middle``, ``distal``, ``tip``; contact-region kinds
-``pad``, ``tip``, ``side``; and ``palm``. Feix numbers the digits 1 (thumb) to 5 (little); :data:`DIGIT_NUMBER`
-converts.
+``pad``, ``tip``, ``side`` (a hand's regions add ``palm``); oppositions ``palm``, ``pad``, ``side``. Feix numbers
+the digits 1 (thumb) to 5 (little); :data:`DIGIT_NUMBER` converts. Every other module imports these words from
+here.
 """
 
 from __future__ import annotations
@@ -11,9 +12,10 @@ from __future__ import annotations
 from typing import Literal, get_args
 
 __all__ = [
-    "Finger", "VirtualDigit", "LinkRole", "RegionKind", "Coarse", "Opposition", "ThumbPosition", "Pregrasp",
-    "Flexion", "ThumbPlacement", "SizeDimension", "Criterion",
-    "FINGERS", "PALM", "DIGIT_NUMBER", "NUMBER_DIGIT", "LINK_ROLES", "REGION_KINDS", "COARSE_CLASSES",
+    "Finger", "VirtualDigit", "LinkRole", "RegionKind", "HandRegionKind", "Coarse", "Opposition", "ThumbPosition",
+    "Pregrasp", "Flexion", "ThumbPlacement", "SizeDimension", "Criterion",
+    "FINGERS", "PALM", "DIGIT_NUMBER", "NUMBER_DIGIT", "LINK_ROLES", "REGION_KINDS", "HAND_REGION_KINDS",
+    "COARSE_CLASSES",
     "OPPOSITIONS", "THUMB_POSITIONS", "PREGRASPS", "FLEXION_LEVELS", "THUMB_PLACEMENTS", "CRITERIA",
     "parse_digit_range", "format_digits",
 ]
@@ -23,6 +25,9 @@ Finger = Literal["thumb", "index", "middle", "ring", "little"]
 VirtualDigit = Literal["palm", "thumb", "index", "middle", "ring", "little"]
 LinkRole = Literal["proximal", "middle", "distal", "tip"]
 RegionKind = Literal["pad", "tip", "side"]
+#: A hand's contact region (the hand annotation's ``contact_regions[].kind``): a finger region or the palm, in the
+#: order of the hand model's region-kind ids (``HandModel``'s ``contact_kind``).
+HandRegionKind = Literal["pad", "tip", "side", "palm"]
 Coarse = Literal["power", "intermediate", "precision"]
 Opposition = Literal["palm", "pad", "side"]
 ThumbPosition = Literal["abducted", "adducted"]
@@ -46,6 +51,7 @@ FINGERS: tuple[str, ...] = get_args(Finger)
 PALM = "palm"
 LINK_ROLES: tuple[str, ...] = get_args(LinkRole)
 REGION_KINDS: tuple[str, ...] = get_args(RegionKind)
+HAND_REGION_KINDS: tuple[str, ...] = get_args(HandRegionKind)
 COARSE_CLASSES: tuple[str, ...] = get_args(Coarse)
 OPPOSITIONS: tuple[str, ...] = get_args(Opposition)
 THUMB_POSITIONS: tuple[str, ...] = get_args(ThumbPosition)

@@ -353,7 +353,7 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     for opt, arg, words in (("--weight", "votes=1", ["unknown energy term", "'votes'", "vote"]),
                             ("--weight", "vote", ["NAME=VALUE"]), ("--weight", "vote=x", ["not a number"]),
                             ("--weight", "vote=-1", ["vote", "greater than or equal"]),
-                            ("--weight", "tip.normal=1", ["unknown opposition", "'tip'", "pad, side, palm"]),
+                            ("--weight", "tip.normal=1", ["unknown opposition", "'tip'", "palm, pad, side"]),
                             ("--weight", "side.nrm=1", ["side", "unknown energy term", "'nrm'"]),
                             ("--optim", "weights=1", ["unknown optimiser setting", "vote_start"]),
                             ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
@@ -367,7 +367,7 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
                             ("--object-sdf", "hull", ["--object-sdf", "'hull'", "collision"]),
                             ("--states", "squeeze=1", ["unknown pregrasp / squeeze setting", "squeeze_force"]),
                             ("--states", "pad.backoff=0.01", ["per opposition", "pad.squeeze_force"]),
-                            ("--states", "tip.squeeze_force=1", ["per opposition", "pad, side, palm"]),
+                            ("--states", "tip.squeeze_force=1", ["per opposition", "palm, pad, side"]),
                             ("--states", "side.squeeze_force=-1", ["--states", "negative"])):
         bad = runner.invoke(app, ["generate", "--hand", "leap", "--objects", OBJECT, "--types", "9", "--out",
                                   str(tmp_path / "bad"), opt, arg])

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import torch
 
-from omnidex_core.hands import REGION_KINDS, REQUIRED_POSES, HandModel, dump_annotation, parse_annotation
+from omnidex_core.hands import HAND_REGION_KINDS, REQUIRED_POSES, HandModel, dump_annotation, parse_annotation
 from omnidex_core.hands.geometry import signed_distance_np
 from omnidex_core.hands.rotation import matrix_to_rot6d, rot6d_to_matrix
 from omnidex_core.plugins import registry
@@ -63,7 +63,7 @@ def test_fk_shapes(hand):
     assert st.surface_points.shape[0] == B and st.surface_points.shape[1] == st.surface_link.shape[0] > 0
     assert st.sphere_centers.shape == (B, st.sphere_radii.shape[0], 3)
     assert st.q_full.shape == (B, hand.n_joints)
-    assert set(st.contact_kind.tolist()) <= set(range(len(REGION_KINDS)))
+    assert set(st.contact_kind.tolist()) <= set(range(len(HAND_REGION_KINDS)))
     assert int(st.contact_finger.max()) < F
     # Rotation matrices and 6-D give the same result; 6-D round-trips.
     pos, r6, q = _random_pose(hand, B, 1)
