@@ -171,7 +171,7 @@ class DatasetStore:
                 what = "in " + ", ".join(f"{k} (dataset {a.get(k)!r}, this run {b.get(k)!r})" for k in keys)
             else:
                 what = f"(dataset {a!r}, this run {b!r})"
-            raise DatasetError(f"{store.root / MANIFEST_NAME}: cannot resume, {name} differ {what}; use a new "
+            raise DatasetError(f"{store.root / MANIFEST_NAME}: cannot resume, {name} differs {what}; use a new "
                                "output directory, or the dataset's own parameters")
 
     @classmethod

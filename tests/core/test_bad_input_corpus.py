@@ -85,7 +85,7 @@ CASES = [
     C("gen-unknown-hand", [*GEN, "--hand", "nosuchhand"], 2, "unknown hand 'nosuchhand'; available:"),
     C("gen-unknown-sim", [*GEN, "--sim", "nosuchsim"], 2, "unknown simulator 'nosuchsim'"),
     C("gen-resume-other-params", [*GEN, "--out", "ds", "--types", "3"], 2,
-      "ds/manifest.json: cannot resume, params differ in batch (dataset 1, this run 8)",
+      "ds/manifest.json: cannot resume, params differs in batch (dataset 1, this run 8)",
       setup=("ds",)),
     # -- generate: the operating system ------------------------------------------------------------------------
     C("gen-out-is-a-file", [*GEN, "--out", "afile"], 2, "--out afile: exists and is not a directory",

@@ -16,7 +16,9 @@ from typer.testing import CliRunner
 
 from omnidex_core.cli.main import app
 from omnidex_core.dataset import GRASPS_TABLE, DatasetStore, GraspRecord, validation_table
-from omnidex_core.datagen.pipeline import GenerateConfig, plan_units, run_generate, unit_seed
+from omnidex_core.datagen.pipeline import run_generate
+from omnidex_core.datagen.settings import GenerateConfig
+from omnidex_core.datagen.units import plan_units, unit_seed
 from omnidex_core.plugins import registry
 from omnidex_core.sim import SimScene, get_protocol
 
@@ -230,7 +232,8 @@ def test_resume_after_killed_run_loses_and_duplicates_nothing(tmp_path):
     out = tmp_path / "ds"
     cfg = _cfg(per_type=6, batch=1, sim=None)
     script = textwrap.dedent(f"""
-        from omnidex_core.datagen.pipeline import GenerateConfig, run_generate
+        from omnidex_core.datagen.pipeline import run_generate
+        from omnidex_core.datagen.settings import GenerateConfig
         run_generate({str(out)!r}, GenerateConfig.model_validate_json({cfg.model_dump_json()!r}))
     """)
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -352,17 +355,17 @@ def test_generate_cli_energy_weights_reach_the_job_and_bad_ones_are_named(tmp_pa
     assert isinstance(params["optim"]["vote_local"], int)
     for opt, arg, words in (("--weight", "votes=1", ["unknown energy term", "'votes'", "vote"]),
                             ("--weight", "vote", ["NAME=VALUE"]), ("--weight", "vote=x", ["not a number"]),
-                            ("--weight", "vote=-1", ["vote", "greater than or equal"]),
+                            ("--weight", "vote=-1", ["--weight: vote: must be >= 0"]),
                             ("--weight", "tip.normal=1", ["unknown opposition", "'tip'", "palm, pad, side"]),
                             ("--weight", "side.nrm=1", ["side", "unknown energy term", "'nrm'"]),
                             ("--optim", "weights=1", ["unknown optimiser setting", "vote_start"]),
-                            ("--optim", "vote_start=2", ["--optim", "vote_start", "less than or equal"]),
+                            ("--optim", "vote_start=2", ["--optim: vote_start: must be >= 0 and <= 1 (got 2.0)"]),
                             ("--optim", "steps=2.5", ["--optim", "steps"]),
                             ("--contacts", "clear=1", ["unknown AC-Sampler setting", "clear_keep"]),
-                            ("--contacts", "clear_keep=0", ["--contacts", "clear_keep", "greater than"]),
+                            ("--contacts", "clear_keep=0", ["--contacts: clear_keep: must be > 0 and <= 1 (got 0.0)"]),
                             ("--initial", "spred=3", ["unknown Tax-DFCSampler setting", "spread"]),
                             ("--initial", "batch=3", ["unknown Tax-DFCSampler setting"]),
-                            ("--initial", "spread=0.5", ["--initial", "spread", "greater than or equal"]),
+                            ("--initial", "spread=0.5", ["--initial: spread: must be >= 1"]),
                             ("--part-plan", "best", ["--part-plan", "'best'", "match"]),
                             ("--object-sdf", "hull", ["--object-sdf", "'hull'", "collision"]),
                             ("--states", "squeeze=1", ["unknown pregrasp / squeeze setting", "squeeze_force"]),
@@ -423,7 +426,7 @@ def test_benchmarks_comma_lists_give_the_clis_optimiser_settings():
 
 
 def test_synthesis_device_gets_its_own_hand_and_the_simulators_keep_the_cpu_one():
-    from omnidex_core.datagen.pipeline import _hand_on
+    from omnidex_core.datagen.worker import _hand_on
 
     shared = registry().shared("hands", "leap")
     assert _hand_on("leap", "cpu") is shared
