@@ -1,6 +1,6 @@
 """Batched forward kinematics + world-frame surface points for every registered hand (CPU, 1 torch thread).
 
-    python benchmarks/bench_hand_fk.py [--batch 1024] [--repeats 20] [--grad] [--distance 64,256,1024]
+    python benchmarks/bench_hand_fk.py [--batch 1024] [--repeats 20] [--grad] [--distance 64,256,1024] [--smoke]
 
 Prints, per hand: milliseconds (median of the repeats) for one ``HandModel.forward`` on ``batch`` random
 configurations (wrist pose + joints within limits) returning link poses, surface points, contact points and
@@ -16,6 +16,7 @@ import statistics
 import time
 
 import torch
+from _suite import Figure, add_suite_args, write_figures
 
 
 def bench(hand, batch: int, repeats: int, grad: bool) -> dict:
@@ -64,11 +65,15 @@ def main() -> None:
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--distance", default="", help="comma-separated point counts: also time FK + signed distance, "
                     "forward and backward")
+    add_suite_args(ap)
     args = ap.parse_args()
+    if args.smoke:
+        args.batch, args.repeats = 16, 2
     torch.set_num_threads(1)
     from omnidex_core.plugins import registry
 
     reg = registry()
+    figures = []
     print(f"batch {args.batch}, torch {torch.__version__}, threads {torch.get_num_threads()}, device {args.device}")
     for entry in reg.entries("hands"):
         if not entry.available:
@@ -79,9 +84,15 @@ def main() -> None:
         extra = f"   fwd+bwd {r['fwd_bwd_ms']:8.1f} ms" if r["fwd_bwd_ms"] is not None else ""
         print(f"{entry.name:10s} {r['links']:3d} links {r['points']:5d} surface pts   FK+surface {r['fwd_ms']:8.1f} ms"
               + extra)
+        figures.append(Figure("hand FK", f"{entry.name}: FK + point sets, {args.batch} configurations",
+                              f"{r['fwd_ms']:.1f} ms", "reported (1 thread)"))
+        if r["fwd_bwd_ms"] is not None:
+            figures.append(Figure("hand FK", f"{entry.name}: forward + backward", f"{r['fwd_bwd_ms']:.1f} ms",
+                                  "reported (1 thread)"))
         for n in (int(x) for x in args.distance.split(",") if x.strip()):
             print(f"{'':10s} FK + signed distance to {n} points, forward + backward: "
                   f"{bench_distance(hand, args.batch, n, args.repeats):8.2f} ms")
+    write_figures(args, figures)
 
 
 if __name__ == "__main__":

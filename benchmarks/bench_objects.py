@@ -4,6 +4,7 @@ Run (CPU, one thread):
     python benchmarks/bench_objects.py                 # build, SDF, point clouds (about a minute)
     python benchmarks/bench_objects.py --coacd         # + fresh coacd decomposition of every built-in object
     python benchmarks/bench_objects.py --device cuda   # SDF queries on the GPU too
+    python benchmarks/bench_objects.py --smoke         # the smallest setting (one object, few repeats)
 
 Caches go to a temporary folder, so every figure is a fresh computation. Prints plain figures, no asserts.
 """
@@ -17,6 +18,8 @@ import tempfile
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+from _suite import Figure, add_suite_args, write_figures  # noqa: E402
 
 
 def fidelity(asset, pieces, n=20000, seed=0):
@@ -43,7 +46,13 @@ def main() -> None:
     ap.add_argument("--skip-sdf", action="store_true")
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--sdf-objects", default="marker_000,knife_000,mug_000,drill_000,kettle_000,pan_000")
+    add_suite_args(ap)
     args = ap.parse_args()
+    reps = 2 if args.smoke else 20
+    if args.smoke:
+        args.sdf_objects = "mug_000"
+    figures: list[Figure] = []
+    sdf_rows = []
     os.environ["OMNIDEX_CACHE"] = tempfile.mkdtemp(prefix="omnidex-bench-")
 
     import numpy as np
@@ -62,8 +71,9 @@ def main() -> None:
 
     build_object.cache_clear()
     t = time.perf_counter()
-    assets = [src.load(n) for n in src.names()]
+    assets = [src.load(n) for n in src.names()[:3 if args.smoke else None]]
     dt = time.perf_counter() - t
+    figures.append(Figure("objects / SDF", f"library: {len(assets)} objects built", f"{dt:.1f} s"))
     print(f"\n[library] {len(assets)} objects built in {dt:.2f} s ({dt / len(assets) * 1e3:.1f} ms each), "
           f"all watertight: {all(a.is_watertight for a in assets)}")
 
@@ -92,7 +102,6 @@ def main() -> None:
         g(q)
         sync = torch.cuda.synchronize if args.device.startswith("cuda") else (lambda: None)
         sync()
-        reps = 20
         t = time.perf_counter()
         for _ in range(reps):
             g(q)
@@ -108,18 +117,33 @@ def main() -> None:
         print(f"{name:14s} {'x'.join(map(str, grid.shape)):>15s} {grid.voxel * 1e3:8.2f} {t_build:7.2f} "
               f"{err.mean() * 1e3:7.3f}mm {err[near].max() * 1e3:9.3f}mm {np.quantile(err, 0.99) * 1e3:6.3f}mm "
               f"{err.max() * 1e3:6.3f}mm {int(sign_err.sum()):8d} {qps / 1e6:6.1f} {qps_g / 1e6:9.1f}")
+        sdf_rows.append((err.mean(), err[near].max(), qps))
     print("(error over 4000 points: 2000 uniform in the box + 2 cm, 2000 within ~5 mm of the surface; "
           "sign err counts points further than half a voxel from the surface)")
 
+    if sdf_rows:
+        span = lambda vals, f: f"{f(min(vals))}-{f(max(vals))}" if len(vals) > 1 else f(vals[0])  # noqa: E731
+        n = len(sdf_rows)
+        figures.append(Figure("objects / SDF", f"SDF queries/s, batch of 100k points ({n} objects)",
+                              span([r[2] / 1e6 for r in sdf_rows], lambda v: f"{v:.1f}") + " M/s"))
+        worst = max(r[1] for r in sdf_rows)
+        figures.append(Figure("objects / SDF", "SDF error within 1 cm of the surface, max (mean)",
+                              f"{worst * 1e3:.2f} mm ({max(r[0] for r in sdf_rows) * 1e3:.3f} mm)", "< 1 mm",
+                              bool(worst < 1e-3)))
+
     # -- point clouds --------------------------------------------------------------------------------------
     print("\n[pointcloud] partial point cloud generation (embree ray casting)")
-    for name, views, n in [("mug_000", 1, 2048), ("kettle_000", 4, 4096), ("drill_000", 8, 8192)]:
+    clouds = [("mug_000", 1, 2048)] if args.smoke else [("mug_000", 1, 2048), ("kettle_000", 4, 4096),
+                                                         ("drill_000", 8, 8192)]
+    for name, views, n in clouds:
         a = src.load(name)
         partial_point_cloud(a, n_points=256, n_views=1)
         t = time.perf_counter()
         pc = partial_point_cloud(a, n_points=n, n_views=views, seed=0, noise_std=0.001)
-        print(f"{name:12s} views {views}  points {n:5d}  {(time.perf_counter() - t) * 1e3:7.1f} ms  "
+        ms = (time.perf_counter() - t) * 1e3
+        print(f"{name:12s} views {views}  points {n:5d}  {ms:7.1f} ms  "
               f"parts seen {len(set(pc.labels.tolist()))}/{len(a.parts)}")
+        figures.append(Figure("objects / SDF", f"partial point cloud: {n} points from {views} view(s)", f"{ms:.0f} ms"))
 
     # -- coacd ---------------------------------------------------------------------------------------------
     if args.coacd:
@@ -140,6 +164,7 @@ def main() -> None:
         t = time.perf_counter()
         decompose_convex(assets[0], p)
         print(f"cache hit: {(time.perf_counter() - t) * 1e3:.1f} ms")
+    write_figures(args, figures)
 
 
 if __name__ == "__main__":

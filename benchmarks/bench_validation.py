@@ -23,6 +23,11 @@ from pathlib import Path
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "sim"))
 
+from _suite import Figure, add_suite_args, write_figures  # noqa: E402
+
+#: the Simulation issue's speed target: MuJoCo fc validations per second per core
+MUJOCO_TARGET_PER_S = 20.0
+
 
 def main() -> None:
     ap = argparse.ArgumentParser()
@@ -31,7 +36,10 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--steady-stop", action="store_true", help="fc: end a direction once the object rests under "
                     "the load (FCProtocol.steady_stop, an approximation of the full hold)")
+    add_suite_args(ap)
     args = ap.parse_args()
+    if args.smoke:
+        args.repeats = 1
 
     import importlib.util
 
@@ -66,7 +74,7 @@ def main() -> None:
         figures = {}
         for label, grasp in (("good", good), ("failing", bad)):
             protocol.run(backend, scene, grasp)  # warm-up
-            n = args.repeats if label == "good" else args.repeats * 10
+            n = args.repeats if label == "good" or args.smoke else args.repeats * 10
             t0 = time.perf_counter()
             for _ in range(n):
                 res = protocol.run(backend, scene, grasp)
@@ -81,10 +89,17 @@ def main() -> None:
           f"({os.cpu_count()} CPUs on this machine, shared)")
     print(f"{'sim':10s} {'load s':>7s} | {'good /s':>8s} {'ok':>5s} {'s each':>7s} | "
           f"{'failing /s':>10s} {'ok':>5s} {'s each':>7s}")
+    figures = []
     for sim, load_s, f in rows:
         g, b = f["good"], f["failing"]
         print(f"{sim:10s} {load_s:7.2f} | {g[0]:8.2f} {str(g[1]):>5s} {g[2]:7.3f} | "
               f"{b[0]:10.2f} {str(b[1]):>5s} {b[2]:7.3f}")
+        target = (f">= {MUJOCO_TARGET_PER_S:g} /s per core", bool(g[0] >= MUJOCO_TARGET_PER_S)) \
+            if sim == "mujoco" else ("reported", None)
+        figures.append(Figure("validation", f"{sim}: {args.protocol} validations/s, a grasp that holds (1 core)",
+                              f"{g[0]:.2f} /s", *target))
+        figures.append(Figure("validation", f"{sim}: the same, a grasp that fails", f"{b[0]:.0f} /s"))
+    write_figures(args, figures)
 
 
 if __name__ == "__main__":

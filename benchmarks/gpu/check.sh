@@ -17,9 +17,9 @@ echo "== CUDA tests"
 timeout 240 python3 -m pytest -q -p no:cacheprovider -k "cuda" tests/objects/test_sdf.py tests/datagen/test_datagen_pipeline.py 2>&1 | tee "$OUT/cuda_tests.log" | tail -5
 echo "== optimiser step, LEAP pinch on mug_000 (300 steps)"
 for b in 8 64 256; do
-  timeout 120 python3 benchmarks/bench_datagen_optimize.py --device cuda --batch $b --object mug_000 2>&1 | grep -E "optimise|device=" 
+  timeout 120 python3 benchmarks/diagnostics/bench_datagen_optimize.py --device cuda --batch $b --object mug_000 2>&1 | grep -E "optimise|device=" 
 done
-timeout 120 python3 benchmarks/bench_datagen_optimize.py --device cpu --batch 8 --object mug_000 2>&1 | grep -E "optimise|device="
+timeout 120 python3 benchmarks/diagnostics/bench_datagen_optimize.py --device cpu --batch 8 --object mug_000 2>&1 | grep -E "optimise|device="
 echo "== end to end (synthesis on the GPU, 8 workers; validation on the CPU)"
-timeout 240 python3 benchmarks/bench_datagen_targets.py --device cuda --hand leap --objects bottle_000,box_000,mug_000 \
+timeout 240 python3 benchmarks/bench_datagen.py --device cuda -- --hand leap --objects bottle_000,box_000,mug_000 \
   --per-type 8 --batch 8 --workers 8 --out /tmp/gpu-b8 2>&1 | tee "$OUT/targets.log" | grep -v "^\s*$" | head -30

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "datagen"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "datagen"))
 
 from optim_scenes import make_leap, pinch_init  # noqa: E402
 
