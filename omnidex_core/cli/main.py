@@ -23,6 +23,7 @@ from . import datagen_cmd
 from . import export_cmd
 from . import grasps_cmd
 from . import report_cmd
+from . import graspnet_cmd, grasp_cmd
 from .job_settings import JOB_COMMANDS, job_default_map
 
 
@@ -90,6 +91,8 @@ datagen_cmd.attach(app)
 export_cmd.attach(app)
 grasps_cmd.attach(app)
 report_cmd.attach(app)
+graspnet_cmd.attach(app)
+grasp_cmd.attach(app)
 
 _plugin_commands_added = False
 

@@ -1,0 +1,275 @@
+"""Evaluate a GraspNet checkpoint on held-out objects, beside its baselines (the paper's table "Semantic
+information-guided grasping generation").
+
+    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 30] [--json]
+
+Trials: each evaluated row of ``DATA``'s test split (a validated grasp on a held-out object, its instruction the
+first of its descriptions) asks each method for ``n`` grasps on a fresh partial cloud of the object:
+
+``graspnet``   the checkpoint with the instruction (classifier-free guidance);
+``no_text``    the same network with the null text (no language);
+``retrieval``  the training grasps of the ``n`` training instructions nearest the instruction (MiniLM cosine),
+               moved onto the object (wrist offset from the object's bounding-box centre kept; GraspGPT-like);
+``datagen``    DataGen's optimiser from scratch with the same semantics: every grasp the source dataset planned
+               on the evaluated objects (validated or not), its intended fingers, part and type; measured from the
+               dataset's own tables (no new optimisation).
+
+The learned methods get the same ``--refine`` steps of DataGen's energies (``infer.refine``). Per method:
+GSR (fc protocol in the simulator), ACC_FC (realised contact fingers = the instructed set), ACC_GT (the
+Reasoner's classifier on the realised grasp gives the instructed Feix type), ACC_FA (the affordance vote is the
+instructed part), mean penetration (mm), diversity (mean pairwise distance of the normalised poses of one
+condition's grasps), the accuracies over all trials and over the successful ones, and GSR by the number of
+instructed contact fingers.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from ..errors import GraspNetError
+from .data import load_data
+from .pose import DecodedGrasps, PoseCodec
+
+__all__ = ["evaluate", "summarise", "METHODS", "format_table", "markdown_table"]
+
+METHODS = ("graspnet", "no_text", "retrieval", "datagen")
+
+
+def _bucket(n: int) -> str:
+    return "4+" if n >= 4 else str(n)
+
+
+def summarise(trials: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Rates of a list of trial dicts (success, fc, gt, fa, penetration_mm, n_fingers)."""
+    n = len(trials)
+    if not n:
+        return {"trials": 0}
+    ok = [t for t in trials if t["success"]]
+
+    def rate(ts, key):
+        vals = [t[key] for t in ts if t.get(key) is not None]
+        return float(np.mean(vals)) if vals else None
+
+    pen = [t["penetration_mm"] for t in trials if t.get("penetration_mm") is not None]
+    by = {}
+    for b in sorted({_bucket(t["n_fingers"]) for t in trials}):
+        ts = [t for t in trials if _bucket(t["n_fingers"]) == b]
+        by[b] = {"trials": len(ts), "gsr": float(np.mean([t["success"] for t in ts]))}
+    return {"trials": n, "successful": len(ok), "gsr": len(ok) / n,
+            "acc_fc": rate(trials, "fc"), "acc_gt": rate(trials, "gt"), "acc_fa": rate(trials, "fa"),
+            "acc_fc_success": rate(ok, "fc"), "acc_gt_success": rate(ok, "gt"), "acc_fa_success": rate(ok, "fa"),
+            "penetration_mm": float(np.mean(pen)) if pen else None, "gsr_by_fingers": by}
+
+
+def _diversity(codec: PoseCodec, g: DecodedGrasps) -> float | None:
+    if len(g.grasp) < 2:
+        return None
+    x = codec.encode(g.pregrasp, g.grasp, g.squeeze, torch.zeros(len(g.grasp), 3, dtype=g.grasp.dtype))
+    x = x[:, :codec.slices["joints"].stop]  # the grasp itself: translation, rotation, joints
+    d = torch.cdist(x, x)
+    return float(d.sum() / (len(x) * (len(x) - 1)))
+
+
+def _classifier():
+    """The Reasoner's type classifier (``omnidex_core.reasoner.classify_state``), None when not installed."""
+    try:
+        from ..reasoner import classify_state
+    except ImportError:
+        return None
+    return classify_state
+
+
+def _trials(hand, asset, states: DecodedGrasps, row, sem, verdicts, classify) -> list[dict[str, Any]]:
+    out = []
+    want_f = set(row["contact_fingers"])
+    for i in range(len(states.grasp)):
+        gt = None
+        if classify is not None and row["feix_id"] >= 0:
+            gt = bool(classify(hand, asset, states.grasp[i].tolist()).feix_id == row["feix_id"])
+        pen = sem[i]["penetration_m"]
+        out.append({"object": row["object"], "grasp_id": row["grasp_id"], "success": bool(verdicts[i]["success"]),
+                    "fc": set(sem[i]["contact_fingers"]) == want_f, "gt": gt,
+                    "fa": (sem[i]["part"] == row["part"]) if row["part"] else None,
+                    "penetration_mm": None if pen is None else 1000 * pen, "n_fingers": int(row["n_fingers"])})
+    return out
+
+
+def _align(train_rows, train_centres: dict[str, np.ndarray], centre: np.ndarray) -> DecodedGrasps:
+    """Training grasps moved so their wrist keeps its offset from the object's bounding-box centre."""
+    states = []
+    for col in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos"):
+        q = torch.as_tensor(np.stack([np.asarray(r[col], np.float64) for r in train_rows]))
+        shift = torch.as_tensor(np.stack([centre - train_centres[r["object"]] for r in train_rows]))
+        q[:, :3] = q[:, :3] + shift
+        states.append(q)
+    return DecodedGrasps(*states)
+
+
+def _bbox_centre(asset) -> np.ndarray:
+    lo, hi = asset.bounds
+    return (np.asarray(lo) + np.asarray(hi)) / 2
+
+
+def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
+             rows: int = 40, n: int = 4, refine_steps: int = 30, sim: str = "mujoco", seed: int = 0,
+             steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS,
+             progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+    from ..dataset import DatasetStore
+    from ..plugins import registry
+    from ..sim.validate import dataset_object
+    from .infer import generate, object_cloud, realised, refine, validate
+    from .train import load_checkpoint
+
+    unknown = sorted(set(methods) - set(METHODS))
+    if unknown:
+        raise GraspNetError(f"--methods: unknown {', '.join(unknown)}; choose from {', '.join(METHODS)}")
+    model, codec, info = load_checkpoint(ckpt)
+    hand = registry().create("hands", model.cfg.hand)
+    data_dir = data_dir or info.get("data_dir")
+    if not data_dir:
+        raise GraspNetError(f"{ckpt}: the checkpoint names no data directory; give --data")
+    data = load_data(data_dir)
+    test = data.split("test")
+    objects = list(objects) if objects else sorted(set(test["object"]))
+    trained = set(data.meta["objects"].get("train", []))
+    seen = sorted(set(objects) & trained)
+    if seen:
+        raise GraspNetError(f"--objects: {', '.join(seen)} were trained on; evaluate on held-out objects "
+                            f"({', '.join(sorted(set(data.grasps['object']) - trained)) or 'none in the data'})")
+    test = test[test["object"].isin(objects)].reset_index(drop=True)
+    missing = sorted(set(objects) - set(test["object"]))
+    if missing:
+        raise GraspNetError(f"--objects: no test rows for {', '.join(missing)} in {data_dir}")
+    rng = np.random.default_rng(seed)
+    pick = rng.permutation(len(test))[:rows] if rows and rows < len(test) else np.arange(len(test))
+    test = test.iloc[np.sort(pick)].reset_index(drop=True)
+    classify = _classifier()
+    train_df = data.split("train")
+    stores = {p: DatasetStore.open(p) for p in set(data.grasps["dataset"])}
+    assets = {o: dataset_object(stores[test.loc[test["object"] == o, "dataset"].iloc[0]], o) for o in objects}
+    trials: dict[str, list] = {m: [] for m in methods}
+    diversity: dict[str, list] = {m: [] for m in methods if m != "datagen"}
+    seconds: dict[str, float] = {m: 0.0 for m in methods}
+    if "retrieval" in methods:
+        texts = [ins for ins in train_df["instructions"]]
+        flat = [(i, t) for i, ts in enumerate(texts) for t in ts]
+        bank = model.text.encode([t for _, t in flat]).pooled
+        bank_rows = [i for i, _ in flat]
+        train_centres = {o: _bbox_centre(dataset_object(stores[train_df.loc[train_df["object"] == o, "dataset"]
+                                                               .iloc[0]], o)) for o in set(train_df["object"])}
+    total = len(test) * len([m for m in methods if m != "datagen"])
+    done = 0
+    for ri, row in test.iterrows():
+        asset = assets[row["object"]]
+        cloud = object_cloud(asset, seed=seed * 7919 + ri)
+        text = row["instructions"][0]
+        for m in methods:
+            if m == "datagen":
+                continue
+            t0 = time.perf_counter()
+            if m in ("graspnet", "no_text"):
+                st = generate(model, codec, cloud, text if m == "graspnet" else None, n, steps=steps,
+                              guidance=guidance, seed=seed * 1009 + ri)
+            else:
+                q = model.text.encode([text]).pooled
+                order = torch.argsort(bank @ q[0], descending=True).tolist()
+                chosen: list[int] = []
+                for k in order:
+                    if bank_rows[k] not in chosen:
+                        chosen.append(bank_rows[k])
+                    if len(chosen) == n:
+                        break
+                st = _align([train_df.iloc[k] for k in chosen], train_centres, _bbox_centre(asset))
+            st = refine(hand, st, cloud=cloud, asset=asset, steps=refine_steps)
+            seconds[m] += time.perf_counter() - t0
+            sem = realised(hand, st.grasp, asset=asset)
+            verdicts = validate(hand.name, asset, st, sim=sim)
+            trials[m] += _trials(hand, asset, st, row, sem, verdicts, classify)
+            diversity[m].append(_diversity(codec, st))
+            done += 1
+            if progress:
+                progress(done, total)
+    if "datagen" in methods:
+        trials["datagen"] = _datagen_trials(stores, objects, hand, assets, classify, sim)
+    out = {"schema": 1, "checkpoint": str(ckpt), "hand": hand.name, "data": str(data_dir), "objects": objects,
+           "rows": len(test), "n": n, "refine_steps": refine_steps, "sim": sim, "sampler_steps": steps,
+           "guidance": guidance, "acc_gt_available": classify is not None, "methods": {}}
+    for m in methods:
+        s = summarise(trials[m])
+        if m in diversity:
+            vals = [v for v in diversity[m] if v is not None]
+            s["diversity"] = float(np.mean(vals)) if vals else None
+            s["seconds_per_grasp"] = seconds[m] / max(1, len(trials[m]))
+        out["methods"][m] = s
+    return out
+
+
+def _datagen_trials(stores, objects, hand, assets, classify, sim: str) -> list[dict[str, Any]]:
+    """Every grasp the source datasets planned on ``objects``: the DataGen row of the table."""
+    out = []
+    for store in stores.values():
+        g = store.read("grasps").to_pandas()
+        vt = f"validation.{sim}.fc"
+        if vt not in store.tables():
+            continue
+        v = store.read(vt, columns=["grasp_id", "success"]).to_pandas()
+        ok = dict(zip(v["grasp_id"], v["success"].fillna(False).astype(bool)))
+        g = g[g["object"].isin(objects) & g["grasp_id"].isin(ok)]
+        for r in g.to_dict("records"):
+            want = list(r["intended_fingers"])
+            gt = None
+            if classify is not None and r.get("feix_id") is not None:
+                gt = bool(classify(hand, assets[r["object"]], list(r["grasp_qpos"])).feix_id == int(r["feix_id"]))
+            pen = r.get("max_penetration_m")
+            out.append({"object": r["object"], "grasp_id": r["grasp_id"], "success": bool(ok[r["grasp_id"]]),
+                        "fc": set(r["contact_fingers"]) == set(want), "gt": gt,
+                        "fa": (r["affordance_vote"] == r["intended_part"]) if r["intended_part"] else None,
+                        "penetration_mm": None if pen is None or pen != pen else 1000 * pen,
+                        "n_fingers": len(want)})
+    return out
+
+
+_COLS = [("GSR", "gsr"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"), ("ACC_FA", "acc_fa"),
+         ("FC|ok", "acc_fc_success"), ("GT|ok", "acc_gt_success"), ("FA|ok", "acc_fa_success"),
+         ("pen mm", "penetration_mm"), ("diversity", "diversity")]
+
+
+def _fmt(v, key: str) -> str:
+    if v is None:
+        return "–"
+    return f"{v:.1f}" if key == "penetration_mm" else f"{v:.2f}" if key == "diversity" else f"{v:.3f}"
+
+
+def format_table(result: dict[str, Any]):
+    from rich.table import Table
+
+    t = Table(title=f"GraspNet on {', '.join(result['objects'])} ({result['rows']} instructions x {result['n']})")
+    t.add_column("method")
+    t.add_column("trials")
+    for name, _ in _COLS:
+        t.add_column(name)
+    buckets = sorted({b for s in result["methods"].values() for b in s.get("gsr_by_fingers", {})})
+    for b in buckets:
+        t.add_column(f"GSR {b}f")
+    for m, s in result["methods"].items():
+        by = s.get("gsr_by_fingers", {})
+        t.add_row(m, str(s.get("trials", 0)), *[_fmt(s.get(k), k) for _, k in _COLS],
+                  *[_fmt(by[b]["gsr"], "gsr") + f" ({by[b]['trials']})" if b in by else "–" for b in buckets])
+    return t
+
+
+def markdown_table(result: dict[str, Any]) -> str:
+    buckets = sorted({b for s in result["methods"].values() for b in s.get("gsr_by_fingers", {})})
+    head = ["method", "trials", *[n for n, _ in _COLS], *[f"GSR {b}f" for b in buckets]]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for m, s in result["methods"].items():
+        by = s.get("gsr_by_fingers", {})
+        lines.append("| " + " | ".join([m, str(s.get("trials", 0)), *[_fmt(s.get(k), k) for _, k in _COLS],
+                                        *[_fmt(by[b]["gsr"], "gsr") if b in by else "–" for b in buckets]]) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,89 @@
+"""graspnet data (rows, splits, clouds, a missing reasoning table) and training (log, EMA checkpoint, exact
+resume after a kill)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from omnidex_core.cli.main import app
+from omnidex_core.graspnet.data import load_data
+from omnidex_core.graspnet.train import TrainConfig, load_checkpoint, log_path, state_path, train
+
+from graspnet_scenes import OBJECTS, TINY_MODEL, write_dataset
+
+
+def test_data_rows_splits_and_clouds(tiny_data):
+    data = load_data(tiny_data)
+    g = data.grasps
+    # only validated grasps (the last of each object failed) with descriptions
+    assert len(g) == 5 * len(OBJECTS)
+    assert set(g.loc[g["object"] == "cup_000", "split"]) == {"test"}
+    assert set(g.loc[g["object"] != "cup_000", "split"]) <= {"train", "val"}
+    assert data.meta["objects"]["test"] == ["cup_000"] and "cup_000" not in data.meta["objects"]["train"]
+    # split by instruction: the last description of every grasp is held out of training
+    for ins, held in zip(g["instructions"], g["heldout_instructions"]):
+        assert len(ins) == 2 and len(held) == 1 and held[0] not in ins
+    # labels from the reasoning table
+    mug = g[(g["object"] == "mug_000") & (g["feix_id"] == 9)].iloc[0]
+    assert mug["part"] == "handle" and list(mug["contact_fingers"]) == ["thumb", "index"] and mug["n_fingers"] == 2
+    for obj in OBJECTS:
+        c = data.clouds[obj]
+        assert c.shape == (2, 128, 3) and np.isfinite(c).all()
+        assert not np.allclose(c[0], c[1])  # different random cameras
+        assert np.abs(c).max() < 0.5  # object frame, metres
+
+
+def test_data_without_reasoning_says_so(tmp_path):
+    ds = write_dataset(tmp_path / "ds", reasoning=False).root
+    res = CliRunner().invoke(app, ["graspnet", "data", str(ds), "--out", str(tmp_path / "out")])
+    assert res.exit_code == 2
+    assert f"run omnidex reason {ds} first" in res.output and len(res.output.strip().splitlines()) == 1
+    assert not (tmp_path / "out" / "grasps.parquet").exists()
+
+
+def test_data_unknown_test_object(tmp_path, tiny_dataset):
+    res = CliRunner().invoke(app, ["graspnet", "data", str(tiny_dataset), "--out", str(tmp_path / "o"),
+                                   "--test-objects", "teapot_009"])
+    assert res.exit_code == 2 and "--test-objects" in res.output and "teapot_009" in res.output
+
+
+def test_training_log_and_checkpoint(tiny_checkpoint):
+    model, codec, info = load_checkpoint(tiny_checkpoint, hand="leap")
+    assert codec.dim == model.cfg.pose_dim == 60 and info["epochs"] == 2
+    rows = [json.loads(line) for line in log_path(tiny_checkpoint).read_text().splitlines()]
+    assert [r["epoch"] for r in rows] == [1, 2]
+    for r in rows:
+        for k in ("train_loss", "val_loss", "instruction_loss", "test_loss"):
+            assert r[k] is not None and np.isfinite(r[k])
+    assert tiny_checkpoint.stat().st_size < 30e6
+
+
+def test_resume_after_kill_equals_uninterrupted(tmp_path, tiny_data):
+    cfg = TrainConfig(epochs=3, batch=3, eval_batches=1, seed=3)
+    a = tmp_path / "a.pt"
+    train(tiny_data, "leap", a, cfg, TINY_MODEL)
+    b = tmp_path / "b.pt"
+    per_epoch = -(-len(load_data(tiny_data).split("train")) // cfg.batch)
+    assert per_epoch >= 2
+    with pytest.raises(KeyboardInterrupt):  # killed in the middle of the second epoch
+        train(tiny_data, "leap", b, cfg, TINY_MODEL, stop_after_steps=per_epoch + 1)
+    assert json.loads(log_path(b).read_text().splitlines()[-1])["epoch"] == 1
+    train(tiny_data, "leap", b, cfg, TINY_MODEL)
+    sa, sb = (torch.load(p, weights_only=False) for p in (a, b))
+    assert sa["state_dict"].keys() == sb["state_dict"].keys()
+    for k in sa["state_dict"]:
+        assert torch.equal(sa["state_dict"][k], sb["state_dict"][k]), k
+    assert sa["info"]["log"][-1]["train_loss"] == sb["info"]["log"][-1]["train_loss"]
+    sta, stb = (torch.load(state_path(p), weights_only=False) for p in (a, b))
+    for k in sta["model"]:
+        assert torch.equal(sta["model"][k], stb["model"][k])
+    # a different seed trains different weights (the comparison can fail)
+    c = tmp_path / "c.pt"
+    train(tiny_data, "leap", c, TrainConfig(epochs=1, batch=4, eval_batches=1, seed=4), TINY_MODEL)
+    sc = torch.load(c, weights_only=False)["state_dict"]
+    assert any(not torch.equal(sc[k], sa["state_dict"][k]) for k in sc if sc[k].is_floating_point())
