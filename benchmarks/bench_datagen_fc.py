@@ -38,7 +38,7 @@ from omnidex_core.datagen.configuration import f_config  # noqa: E402
 from omnidex_core.datagen.contacts import sample_primary_contacts  # noqa: E402
 from omnidex_core.datagen.initial import sample_initial_poses  # noqa: E402
 from omnidex_core.datagen.optimize import object_geometry, optimise  # noqa: E402
-from omnidex_core.datagen.pipeline import optim_config, states_config  # noqa: E402
+from omnidex_core.datagen.hand_settings import optim_config, states_config  # noqa: E402
 from omnidex_core.datagen.semantics import realised_semantics  # noqa: E402
 from omnidex_core.datagen.states import derive_states  # noqa: E402
 from omnidex_core.plugins import registry  # noqa: E402

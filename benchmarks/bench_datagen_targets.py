@@ -37,8 +37,10 @@ def main() -> None:
     from omnidex_core.cli.datagen_cmd import (optim_from_text, parse_states, resolve_objects, resolve_types,
                                               sampler_settings)
     from omnidex_core.config import DEVICES, resolve_device
-    from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
-    from omnidex_core.datagen.pipeline import PART_PLANS, GenerateConfig, run_generate
+    from omnidex_core.datagen.metrics import metrics_for_dataset
+    from omnidex_core.datagen.pipeline import run_generate
+    from omnidex_core.datagen.report import DATASET_COLUMNS, format_table
+    from omnidex_core.datagen.settings import PART_PLANS, GenerateConfig
     from omnidex_core.objects.asset import SDF_GEOMETRIES
 
     torch.set_num_threads(1)

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from omnidex_core.datagen.pipeline import unit_seed
+from omnidex_core.datagen.units import unit_seed
 from omnidex_core.datagen.planning import PRIOR_FLOOR, prior_components
 from omnidex_core.dataset import GRASPS_TABLE, DatasetStore
 from omnidex_core.objects.store import load_object

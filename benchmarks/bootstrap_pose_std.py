@@ -15,7 +15,8 @@ import numpy as np
 
 
 def main() -> None:
-    from omnidex_core.datagen.metrics import load_dataset_tables, pose_std
+    from omnidex_core.datagen.diversity import pose_std
+    from omnidex_core.datagen.metrics import load_dataset_tables
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("datasets", nargs="+")

@@ -14,7 +14,8 @@ import argparse
 
 from rich.console import Console
 
-from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table, metrics_for_dataset
+from omnidex_core.datagen.metrics import metrics_for_dataset
+from omnidex_core.datagen.report import DATASET_COLUMNS, format_table
 
 
 def main() -> None:

@@ -8,9 +8,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterator, Sequence
-from typing import Any
+from typing import Any, Literal, get_args
 
-__all__ = ["run_tasks", "init_worker", "exit_with_parent"]
+__all__ = ["run_tasks", "init_worker", "exit_with_parent", "Executor", "EXECUTORS"]
+
+#: Where a job's tasks run: ``local`` (in this process, or a spawned process pool) or ``ray`` (Ray tasks).
+Executor = Literal["local", "ray"]
+EXECUTORS: tuple[str, ...] = get_args(Executor)
 
 
 def exit_with_parent(parent_pid: int | None = None, poll_s: float = 0.5) -> None:
@@ -60,7 +64,7 @@ def init_worker() -> None:
     torch.set_num_threads(1)
 
 
-def run_tasks(tasks: Sequence[tuple[Callable[..., Any], tuple]], executor: str = "local", workers: int = 1,
+def run_tasks(tasks: Sequence[tuple[Callable[..., Any], tuple]], executor: Executor = "local", workers: int = 1,
               ray_address: str | None = None) -> Iterator[tuple[int, Any]]:
     """Run ``(fn, args)`` tasks; yield ``(task index, result)`` in completion order.
 
@@ -83,7 +87,7 @@ def run_tasks(tasks: Sequence[tuple[Callable[..., Any], tuple]], executor: str =
     elif executor != "local":
         from .errors import UnknownNameError
 
-        raise UnknownNameError("executor", executor, ["local", "ray"])
+        raise UnknownNameError("executor", executor, list(EXECUTORS))
     elif workers <= 1:
         for i, (fn, args) in enumerate(tasks):
             yield i, fn(*args)

@@ -106,7 +106,8 @@ def check(path: Path = typer.Argument(..., help="Dataset directory."),
 def _regenerate(store, workers: int, quiet: bool) -> dict:
     """Resume the dataset's job (its missing grasps and its own validation), then validate again every other
     validation table's missing units."""
-    from ..datagen.pipeline import GenerateConfig, run_generate
+    from ..datagen.pipeline import run_generate
+    from ..datagen.settings import GenerateConfig
     from ..dataset.records import validation_table
     from ..sim.validate import validate_dataset
     from .datagen_cmd import _progress_bar

@@ -62,21 +62,20 @@ from __future__ import annotations
 import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 import torch
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..hands.rotation import quat_mean, quat_mul, quat_to_rotvec
+from .diversity import (affordance_kl, ahd_score, kl_from_uniform, pca_diversity, pose_std, qpos_features,
+                        state_qpos, type_distribution, type_signature)
 from .settings import MetricsConfig
+from .success import quality_rates
 
-__all__ = ["MetricsConfig", "DatasetMetrics", "dataset_metrics", "format_table", "kl_from_uniform",
-           "type_distribution", "pose_std", "PoseSTD", "average_hausdorff", "ahd_matrix", "ahd_score",
-           "affordance_kl", "pca_diversity", "qpos_features", "quat_to_rotvec", "quat_mean", "METRIC_COLUMNS",
-           "DATASET_COLUMNS",
-           "contact_maps_from_grasps", "GroupMetrics", "breakdown", "format_breakdown", "BREAKDOWNS",
-           "DatasetTables", "load_dataset_tables"]
+__all__ = ["DatasetMetrics", "dataset_metrics", "contact_maps_from_grasps", "DatasetTables", "load_dataset_tables",
+           "metrics_for_dataset"]
+
 
 class DatasetMetrics(BaseModel):
     """One row of the dataset table (JSON-able; ``None`` = not computable from the given tables)."""
@@ -117,232 +116,7 @@ class DatasetMetrics(BaseModel):
     affordance_match_rate_kept: float | None = None
 
 
-# -- KL ----------------------------------------------------------------------------------------------------------
-def kl_from_uniform(weights: Sequence[float] | np.ndarray) -> float:
-    """KL(P || U_N) in nats of the distribution proportional to ``weights`` (N,) (counts or masses; zeros allowed,
-    they contribute 0). Raises ValueError when every weight is zero."""
-    w = np.asarray(weights, dtype=float).reshape(-1)
-    if w.size == 0 or np.any(w < 0) or w.sum() <= 0:
-        raise ValueError(f"weights must be non-negative with a positive sum, got {w.tolist()}")
-    p = w / w.sum()
-    nz = p > 0
-    return float(np.sum(p[nz] * np.log(p[nz] * w.size)))
-
-
-def _missing(v: Any) -> bool:
-    """None, NaN, pd.NA / NaT (a list or array is not missing)."""
-    if v is None:
-        return True
-    import pandas as pd
-
-    r = pd.isna(v)
-    return bool(r) if np.ndim(r) == 0 else False
-
-
-def _signature(fingers: Sequence[str], palm: bool) -> frozenset[str]:
-    return frozenset([*fingers, *(["palm"] if palm else [])])
-
-
-def type_distribution(grasps_df, type_ids: Sequence[int], source: Literal["intended", "realised"],
-                      type_signatures: Mapping[int, frozenset[str]] | None = None) -> tuple[np.ndarray, int]:
-    """Mass per type (aligned with ``type_ids``) and the number of grasps left unassigned.
-
-    ``source="realised"`` needs ``type_signatures`` (type id -> set of touching fingers, plus "palm")."""
-    ids = [int(t) for t in type_ids]
-    index = {t: k for k, t in enumerate(ids)}
-    mass = np.zeros(len(ids))
-    unassigned = 0
-    if source == "intended":
-        col = grasps_df["feix_id"] if "feix_id" in grasps_df else [None] * len(grasps_df)
-        for v in col:
-            k = None if _missing(v) else index.get(int(v))
-            if k is None:
-                unassigned += 1
-            else:
-                mass[k] += 1.0
-        return mass, unassigned
-    if type_signatures is None:
-        raise ValueError("type_distribution(source='realised') needs type_signatures")
-    sigs = [type_signatures[t] for t in ids]
-    fingers = grasps_df["contact_fingers"] if "contact_fingers" in grasps_df else [[]] * len(grasps_df)
-    palms = grasps_df["palm_contact"] if "palm_contact" in grasps_df else [False] * len(grasps_df)
-    cache: dict[frozenset[str], np.ndarray] = {}
-    for f, palm in zip(fingers, palms):
-        g = _signature([] if f is None or isinstance(f, float) else list(f), False if _missing(palm) else bool(palm))
-        if not g:
-            unassigned += 1
-            continue
-        if g not in cache:
-            jac = np.array([len(g & s) / len(g | s) if (g | s) else 0.0 for s in sigs])
-            best = np.isclose(jac, jac.max()) & (jac > 0)
-            cache[g] = best / best.sum() if best.any() else best.astype(float)
-        share = cache[g]
-        if share.sum() == 0:
-            unassigned += 1
-        else:
-            mass += share
-    return mass, unassigned
-
-
-# -- pose features ---------------------------------------------------------------------------------------------------
-def _qpos(grasps_df, state: str) -> list[np.ndarray]:
-    return [np.asarray(v, dtype=float).reshape(-1) for v in grasps_df[f"{state}_qpos"]]
-
-
-def qpos_features(qpos: np.ndarray | torch.Tensor) -> torch.Tensor:
-    """(N, 7 + n_dof) benchmark-layout states -> (N, 6 + n_dof) [wrist xyz, rotation vector, joints] (float64)."""
-    x = torch.as_tensor(np.asarray(qpos, dtype=float), dtype=torch.float64)
-    return torch.cat([x[:, :3], quat_to_rotvec(x[:, 3:7]), x[:, 7:]], dim=1)
-
-
-# -- pose STD ----------------------------------------------------------------------------------------------------
-class PoseSTD(BaseModel):
-    translation_cm: float | None
-    orientation_rad: float | None
-    joint_rad: float | None
-    n_objects: int
-
-
-def pose_std(grasps_df, state: str = "grasp") -> PoseSTD:
-    """Per-object sample STDs averaged over coordinates, then over objects with >= 2 grasps (see module doc)."""
-    tr, rot, jt = [], [], []
-    if len(grasps_df):
-        qs = _qpos(grasps_df, state)
-        objs = np.asarray(grasps_df["object"])
-        for obj in dict.fromkeys(objs.tolist()):
-            sel = [q for q, o in zip(qs, objs) if o == obj]
-            if len(sel) < 2:
-                continue
-            x = torch.as_tensor(np.stack(sel), dtype=torch.float64)
-            quat = torch.nn.functional.normalize(x[:, 3:7], dim=-1)
-            mean = quat_mean(quat)
-            conj = mean * torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=torch.float64)
-            rel = quat_to_rotvec(quat_mul(conj.expand_as(quat), quat))
-            tr.append(float(x[:, :3].std(dim=0, unbiased=True).mean()) * 100.0)
-            rot.append(float(rel.std(dim=0, unbiased=True).mean()))
-            if x.shape[1] > 7:
-                jt.append(float(x[:, 7:].std(dim=0, unbiased=True).mean()))
-    mean = (lambda v: float(np.mean(v)) if v else None)
-    return PoseSTD(translation_cm=mean(tr), orientation_rad=mean(rot), joint_rad=mean(jt), n_objects=len(tr))
-
-
-# -- average Hausdorff distance ----------------------------------------------------------------------------------
-_EXACT = "donot_use_mm_for_euclid_dist"  # exact differences: identical sets give exactly 0
-
-def average_hausdorff(a: torch.Tensor | np.ndarray, b: torch.Tensor | np.ndarray) -> float:
-    """The paper's AHD of two non-empty point sets (M, 3), (K, 3): sum of the two directed mean NN distances."""
-    a = torch.as_tensor(np.asarray(a, dtype=float), dtype=torch.float64).reshape(-1, 3)
-    b = torch.as_tensor(np.asarray(b, dtype=float), dtype=torch.float64).reshape(-1, 3)
-    if len(a) == 0 or len(b) == 0:
-        raise ValueError("average_hausdorff needs two non-empty point sets")
-    d = torch.cdist(a, b, compute_mode=_EXACT)
-    return float(d.min(dim=1).values.mean() + d.min(dim=0).values.mean())
-
-
-def ahd_matrix(sets: Sequence[torch.Tensor | np.ndarray], *, block_elems: int = 1 << 24) -> torch.Tensor:
-    """Pairwise AHD (N, N) of N non-empty point sets (M_i, 3), vectorised: the sets are padded to max M, and the
-    directed mean NN distance D[i, j] = mean_{x in C_i} min_{y in C_j} |x - y| is computed for blocks of i at
-    once (at most ``block_elems`` distances in memory); AHD = D + D^T."""
-    pts = [torch.as_tensor(np.asarray(s, dtype=float), dtype=torch.float64).reshape(-1, 3) for s in sets]
-    if any(len(p) == 0 for p in pts):
-        raise ValueError("ahd_matrix needs non-empty point sets")
-    n = len(pts)
-    m = max(len(p) for p in pts)
-    P = torch.zeros(n, m, 3, dtype=torch.float64)
-    mask = torch.zeros(n, m, dtype=torch.bool)
-    for i, p in enumerate(pts):
-        P[i, : len(p)] = p
-        mask[i, : len(p)] = True
-    flat = P.reshape(-1, 3)
-    ymask = mask.reshape(1, 1, n, m)
-    counts = mask.sum(1).to(torch.float64)  # (n,)
-    D = torch.empty(n, n, dtype=torch.float64)
-    step = max(1, block_elems // max(1, m * n * m))
-    for i0 in range(0, n, step):
-        i1 = min(n, i0 + step)
-        d = torch.cdist(P[i0:i1].reshape(-1, 3), flat, compute_mode=_EXACT).reshape(i1 - i0, m, n, m)
-        d = d.masked_fill(~ymask, float("inf")).min(dim=3).values  # (b, m, n): NN distance of x to set j
-        d = d.masked_fill(~mask[i0:i1, :, None], 0.0).sum(dim=1)  # (b, n)
-        D[i0:i1] = d / counts[i0:i1, None]
-    return D + D.T
-
-
-def ahd_score(sets: Sequence[torch.Tensor | np.ndarray]) -> tuple[float, int]:
-    """Mean AHD over the unique pairs i < j of the given non-empty sets, and the number of pairs."""
-    n = len(sets)
-    if n < 2:
-        raise ValueError("ahd_score needs at least two point sets")
-    A = ahd_matrix(sets)
-    iu = torch.triu_indices(n, n, offset=1)
-    return float(A[iu[0], iu[1]].mean()), int(iu.shape[1])
-
-
-def _subsample_maps(grasp_ids: Sequence[str], contact_maps: Mapping[str, Any], obj: str,
-                    cfg: MetricsConfig) -> list[np.ndarray]:
-    rng = np.random.default_rng([cfg.seed, zlib.crc32(obj.encode())])
-    maps = []
-    for gid in grasp_ids:
-        pts = contact_maps.get(gid)
-        if pts is None:
-            continue
-        pts = np.asarray(pts.detach().cpu() if isinstance(pts, torch.Tensor) else pts, dtype=float).reshape(-1, 3)
-        if len(pts):
-            maps.append(pts)
-    if len(maps) > cfg.ahd_max_grasps:
-        keep = np.sort(rng.choice(len(maps), cfg.ahd_max_grasps, replace=False))
-        maps = [maps[k] for k in keep]
-    return [p[np.sort(rng.choice(len(p), cfg.ahd_max_points, replace=False))] if len(p) > cfg.ahd_max_points
-            else p for p in maps]
-
-
-# -- affordance KL -----------------------------------------------------------------------------------------------
-def affordance_kl(grasps_df, target_parts: Mapping[str, Sequence[str]] | None = None,
-                  column: str = "affordance_vote") -> tuple[float | None, int]:
-    """Mean over objects of KL(votes || uniform over candidate parts) and the number of unassigned grasps.
-    ``column="intended_part"``: the same for the planned parts (the plan's own KL, which realisation adds to)."""
-    if not len(grasps_df) or column not in grasps_df:
-        return None, len(grasps_df)
-    objs = np.asarray(grasps_df["object"]).tolist()
-    votes = [v if isinstance(v, str) else "" for v in grasps_df[column]]
-    intended = ([v if isinstance(v, str) else "" for v in grasps_df["intended_part"]]
-                if "intended_part" in grasps_df else [""] * len(votes))
-    kls, unassigned = [], 0
-    for obj in dict.fromkeys(objs):
-        rows = [k for k, o in enumerate(objs) if o == obj]
-        if target_parts is not None and obj in target_parts:
-            parts = list(dict.fromkeys(target_parts[obj]))
-        else:
-            parts = list(dict.fromkeys(p for k in rows for p in (intended[k], votes[k]) if p))
-        index = {p: i for i, p in enumerate(parts)}
-        counts = np.zeros(len(parts))
-        for k in rows:
-            i = index.get(votes[k])
-            if i is None:
-                unassigned += 1
-            else:
-                counts[i] += 1
-        if counts.sum() > 0:
-            kls.append(kl_from_uniform(counts))
-    return (float(np.mean(kls)) if kls else None), unassigned
-
-
-# -- PCA diversity -----------------------------------------------------------------------------------------------
-def pca_diversity(features: torch.Tensor | np.ndarray, k: int = 5) -> list[float]:
-    """Cumulative explained-variance ratio of the top 1..k principal components of (N, D) rows (centred, not
-    scaled). Fewer than k components available -> the list is padded with 1.0."""
-    x = torch.as_tensor(np.asarray(features, dtype=float), dtype=torch.float64)
-    if x.dim() != 2 or x.shape[0] < 2:
-        return []
-    x = x - x.mean(0, keepdim=True)
-    s = torch.linalg.svdvals(x) ** 2
-    total = float(s.sum())
-    if total <= 0:
-        return []
-    cum = (torch.cumsum(s, 0) / total).clamp(max=1.0).tolist()
-    return [float(cum[i]) if i < len(cum) else 1.0 for i in range(k)]
-
-
-# -- the table ---------------------------------------------------------------------------------------------------
+# -- the table -------------------------------------------------------------------------------------------------------
 def _feasible(hand_name: str | None, feasible_type_ids: Sequence[int] | None
               ) -> tuple[list[int], dict[int, frozenset[str]] | None]:
     from ..taxonomy import feasible_types, get_grasp_type, hand_finger_names
@@ -363,7 +137,7 @@ def _feasible(hand_name: str | None, feasible_type_ids: Sequence[int] | None
     else:
         return [], None
     if fts is not None:
-        by_id = {ft.type.id: _signature(ft.mapping.contact_fingers, ft.type.palm_contact) for ft in fts}
+        by_id = {ft.type.id: type_signature(ft.mapping.contact_fingers, ft.type.palm_contact) for ft in fts}
     else:
         by_id = {}
     sigs = {}
@@ -372,13 +146,8 @@ def _feasible(hand_name: str | None, feasible_type_ids: Sequence[int] | None
             sigs[t] = by_id[t]
         else:
             gt = get_grasp_type(t)
-            sigs[t] = _signature(gt.contact_digits, gt.palm_contact)
+            sigs[t] = type_signature(gt.contact_digits, gt.palm_contact)
     return ids, sigs
-
-
-def _rate(values) -> float | None:
-    vals = [bool(v) for v in values if not _missing(v)]
-    return float(np.mean(vals)) if vals else None
 
 
 def contact_maps_from_grasps(hand: Any, assets: Mapping[str, Any], grasps_df, *, delta: float | None = None,
@@ -393,7 +162,7 @@ def contact_maps_from_grasps(hand: Any, assets: Mapping[str, Any], grasps_df, *,
     out: dict[str, np.ndarray] = {}
     objs = grasps_df["object"].tolist()
     gids = grasps_df["grasp_id"].tolist()
-    qpos = _qpos(grasps_df, "grasp")
+    qpos = state_qpos(grasps_df, "grasp")
     for obj in dict.fromkeys(objs):
         rows = [k for k, o in enumerate(objs) if o == obj]
         for c0 in range(0, len(rows), chunk):
@@ -405,6 +174,24 @@ def contact_maps_from_grasps(hand: Any, assets: Mapping[str, Any], grasps_df, *,
             for j, k in enumerate(part):
                 out[gids[k]] = pts[mask[j]]
     return out
+
+
+def _subsample_maps(grasp_ids: Sequence[str], contact_maps: Mapping[str, Any], obj: str,
+                    cfg: MetricsConfig) -> list[np.ndarray]:
+    rng = np.random.default_rng([cfg.seed, zlib.crc32(obj.encode())])
+    maps = []
+    for gid in grasp_ids:
+        pts = contact_maps.get(gid)
+        if pts is None:
+            continue
+        pts = np.asarray(pts.detach().cpu() if isinstance(pts, torch.Tensor) else pts, dtype=float).reshape(-1, 3)
+        if len(pts):
+            maps.append(pts)
+    if len(maps) > cfg.ahd_max_grasps:
+        keep = np.sort(rng.choice(len(maps), cfg.ahd_max_grasps, replace=False))
+        maps = [maps[k] for k in keep]
+    return [p[np.sort(rng.choice(len(p), cfg.ahd_max_points, replace=False))] if len(p) > cfg.ahd_max_points
+            else p for p in maps]
 
 
 def _diversity(df, hand_name, feasible_type_ids, contact_maps, target_parts, cfg: MetricsConfig) -> dict[str, Any]:
@@ -438,36 +225,7 @@ def _diversity(df, hand_name, feasible_type_ids, contact_maps, target_parts, cfg
     kl_a, un_a = affordance_kl(df, target_parts)
     out.update(kl_affordance=kl_a, n_affordance_unassigned=un_a,
                kl_affordance_planned=affordance_kl(df, target_parts, column="intended_part")[0])
-    out["pca_cumulative"] = pca_diversity(qpos_features(np.stack(_qpos(df, cfg.state))), cfg.pca_components)
-    return out
-
-
-def _quality(df, validation_df) -> dict[str, Any]:
-    """Success, penetration and match rates over every grasp of the table."""
-    out: dict[str, Any] = {}
-    if "max_penetration_m" in df:
-        pen = df["max_penetration_m"].dropna().to_numpy(dtype=float)
-        if pen.size:
-            out.update(mean_penetration_mm=float(pen.mean() * 1e3), max_penetration_mm=float(pen.max() * 1e3))
-
-    success = None
-    if validation_df is not None and len(validation_df):
-        val = validation_df.drop_duplicates("grasp_id", keep="last").set_index("grasp_id")
-        in_val = df["grasp_id"].isin(val.index)
-        success = df["grasp_id"].map(val["success"]).where(in_val)
-        ok = success.dropna().astype(bool)
-        out.update(n_validated=int(ok.size), success_rate=float(ok.mean()) if ok.size else None)
-        for col, name in (("pen_grasp_hand_object_m", "penetration"), ("pen_grasp_hand_hand_m", "self_penetration")):
-            sp = df["grasp_id"].map(val[col]).dropna().to_numpy(dtype=float) if col in val else np.zeros(0)
-            if sp.size:
-                out.update({f"sim_mean_{name}_mm": float(sp.mean() * 1e3), f"sim_max_{name}_mm": float(sp.max() * 1e3)})
-
-    for col, key in (("fingers_match", "fingers_match_rate"), ("affordance_match", "affordance_match_rate")):
-        if col in df:
-            out[key] = _rate(df[col].tolist())
-            if success is not None:
-                kept = (success == True).to_numpy()  # noqa: E712 (NaN-safe elementwise test)
-                out[f"{key}_kept"] = _rate(df.loc[kept, col].tolist())
+    out["pca_cumulative"] = pca_diversity(qpos_features(np.stack(state_qpos(df, cfg.state))), cfg.pca_components)
     return out
 
 
@@ -499,72 +257,11 @@ def dataset_metrics(grasps_df, validation_df=None, *, hand_name: str | None = No
     if len(df):
         out.update(_diversity(df, hand_name, feasible_type_ids, contact_maps, target_parts, cfg))
     if len(full):
-        out.update(_quality(full, validation_df))
+        out.update(quality_rates(full, validation_df))
     return DatasetMetrics(**out)
 
 
-# -- formatting --------------------------------------------------------------------------------------------------
-#: (header, field, arrow, format) of the ablation table: the paper's dataset-table columns, then ours.
-METRIC_COLUMNS: tuple[tuple[str, str, str, str], ...] = (
-    ("KL type", "kl_type", "↓", "{:.3f}"),
-    ("STD trans (cm)", "std_translation_cm", "↑", "{:.3f}"),
-    ("STD rot (rad)", "std_orientation_rad", "↑", "{:.3f}"),
-    ("STD joint (rad)", "std_joint_rad", "↑", "{:.3f}"),
-    ("AHD (cm)", "ahd_cm", "↓", "{:.3f}"),
-    ("KL aff", "kl_affordance", "↓", "{:.3f}"),
-    ("PCA1/3/5", "pca_cumulative", "↓", ""),
-    ("success", "success_rate", "↑", "{:.1%}"),
-    ("pen mean/max (mm)", "mean_penetration_mm", "↓", ""),
-    ("fingers ok", "fingers_match_rate", "↑", "{:.1%}"),
-    ("aff ok", "affordance_match_rate", "↑", "{:.1%}"),
-    ("n", "n_grasps", "", "{}"),
-)
-
-
-def _cell(m: DatasetMetrics, field: str, fmt: str) -> str:
-    if field == "pca_cumulative":
-        v = m.pca_cumulative
-        return "/".join(f"{v[i]:.2f}" for i in (0, 2, 4) if i < len(v)) or "-"
-    if field == "mean_penetration_mm":
-        if m.mean_penetration_mm is None:
-            return "-"
-        return f"{m.mean_penetration_mm:.2f}/{m.max_penetration_mm:.2f}"
-    v = getattr(m, field)
-    return "-" if v is None else fmt.format(v)
-
-
-#: One dataset's table (``omnidex metrics``): the ablation's columns and the plan's own KL(affordance), which a
-#: method without a plan (the baseline) does not have.
-_AFTER_KL_AFF = [f for _, f, _, _ in METRIC_COLUMNS].index("kl_affordance") + 1
-DATASET_COLUMNS: tuple[tuple[str, str, str, str], ...] = (
-    METRIC_COLUMNS[:_AFTER_KL_AFF] + (("KL aff planned", "kl_affordance_planned", "↓", "{:.3f}"),)
-    + METRIC_COLUMNS[_AFTER_KL_AFF:])
-
-
-def format_table(rows: Mapping[str, DatasetMetrics], title: str = "Dataset metrics",
-                 columns: Sequence[tuple[str, str, str, str]] = METRIC_COLUMNS):
-    """A rich Table with one column per method (label -> metrics) and one row per ``columns`` entry (the
-    ablation's ``METRIC_COLUMNS`` by default; transposed, so four methods fit a terminal)."""
-    from rich.table import Table
-
-    table = Table(title=title)
-    table.add_column("metric")
-    for label in rows:
-        table.add_column(label, justify="right")
-    for header, f, arrow, fmt in columns:
-        table.add_row(f"{header} {arrow}".rstrip(), *(_cell(m, f, fmt) for m in rows.values()))
-    return table
-
-
-def markdown_table(rows: Mapping[str, DatasetMetrics]) -> str:
-    """The same table as Markdown, one row per method (for the README)."""
-    head = "| method | " + " | ".join(f"{h} {a}".rstrip() for h, _, a, _ in METRIC_COLUMNS) + " |"
-    sep = "|---" * (len(METRIC_COLUMNS) + 1) + "|"
-    body = ["| " + label + " | " + " | ".join(_cell(m, f, fmt) for _, f, _, fmt in METRIC_COLUMNS) + " |"
-            for label, m in rows.items()]
-    return "\n".join([head, sep, *body])
-
-
+# -- dataset directories ---------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class DatasetTables:
     """What :func:`metrics_for_dataset` reads from dataset directories: the grasps, one validation table (or
@@ -668,77 +365,3 @@ def metrics_for_dataset(path: Any, *, sim: str | None = None, protocol: str = "f
     maps = contact_maps_from_grasps(hand, t.assets, t.grasps)
     return dataset_metrics(t.grasps, t.validation, hand_name=hand.name, contact_maps=maps, target_parts=t.targets,
                            config=config)
-
-
-# -- breakdown ---------------------------------------------------------------------------------------------------
-BreakdownBy = Literal["type", "opposition", "object", "part"]
-BREAKDOWNS: tuple[str, ...] = get_args(BreakdownBy)
-
-
-class GroupMetrics(BaseModel):
-    """Success, penetration and match rates of one group of grasps (``omnidex metrics DIR --by ...``); the fields
-    are :class:`DatasetMetrics`' of the same names, over the group's grasps."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    group: str
-    n_grasps: int
-    n_validated: int = 0
-    success_rate: float | None = None
-    mean_penetration_mm: float | None = None
-    fingers_match_rate: float | None = None
-    affordance_match_rate: float | None = None
-    fingers_match_rate_kept: float | None = None
-    affordance_match_rate_kept: float | None = None
-
-
-def _group_keys(df, by: str):
-    """One key per row: ``"09 Palmar Pinch"`` (type), ``"mug_000/handle"`` (part), else the column's value."""
-    def text(col: str):
-        if col not in df:
-            return df["grasp_id"].map(lambda _: "-")
-        return df[col].map(lambda v: "-" if _missing(v) or v == "" else str(v))
-
-    if by == "type":
-        ids = df["feix_id"].map(lambda v: "--" if _missing(v) else f"{int(v):02d}")
-        names = df["feix_name"].map(lambda v: "" if _missing(v) else str(v)) if "feix_name" in df else ""
-        return (ids + " " + names).str.rstrip()
-    if by == "part":
-        return text("object") + "/" + text("intended_part")
-    return text(by)
-
-
-def breakdown(grasps_df, validation_df=None, by: BreakdownBy = "type") -> list[GroupMetrics]:
-    """:func:`dataset_metrics`' success, penetration and match rates per group of grasps: per grasp type
-    (``"type"``: Feix id and name), opposition (pad / side / palm), object, or intended part of each object
-    (``"part"``: ``object/part``); groups in key order. Where the success target is missed, this says which types
-    or objects miss it."""
-    if by not in BREAKDOWNS:
-        raise ValueError(f"breakdown by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
-    df = grasps_df.reset_index(drop=True)
-    val = None if validation_df is None else validation_df.drop_duplicates("grasp_id", keep="last")
-    out = []
-    for key, sub in df.groupby(_group_keys(df, by), sort=True):
-        rows = sub.reset_index(drop=True)
-        q = _quality(rows, None if val is None else val[val["grasp_id"].isin(rows["grasp_id"])])
-        out.append(GroupMetrics(group=str(key), n_grasps=len(rows),
-                                **{k: q[k] for k in GroupMetrics.model_fields if k in q}))
-    return out
-
-
-def format_breakdown(groups: Sequence[GroupMetrics], by: str, title: str = ""):
-    """A rich Table with one row per group: grasps, success, realised fingers / affordance match (all grasps, and
-    the kept ones), mean penetration (mm)."""
-    from rich import box
-    from rich.table import Table
-
-    pct = lambda v: "-" if v is None else f"{v * 100:.1f}"  # noqa: E731
-    table = Table(title=title or f"By {by} (rates in %)", box=box.SIMPLE_HEAD)
-    table.add_column(by, no_wrap=True)
-    for name in ("n", "success", "fingers", "aff", "kept\nfingers", "kept\naff", "pen\nmm"):
-        table.add_column(name, justify="right", no_wrap=True)
-    for g in groups:
-        table.add_row(g.group, str(g.n_grasps), pct(g.success_rate), pct(g.fingers_match_rate),
-                      pct(g.affordance_match_rate), pct(g.fingers_match_rate_kept), pct(g.affordance_match_rate_kept),
-                      "-" if g.mean_penetration_mm is None else f"{g.mean_penetration_mm:.2f}")
-    return table

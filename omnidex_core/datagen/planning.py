@@ -17,7 +17,7 @@ three 5-object LEAP runs at 8 grasps per unit (``python benchmarks/bench_vote_pr
 runs/s9-b8-match-ray runs/s9-b8-vote-expected``; docs/datagen.md, "Planning by the predicted vote"), correlation
 with the unit's realised affordance match: rays 0.61, relaxed vote 0.78, average 0.78; among the parts of one type
 on one object (what the plan chooses between) 0.52 / 0.87 / 0.87; among the types planned on one part 0.24 /
-0.28 / 0.35. :func:`~.pipeline.balance_parts` plans with them.
+0.28 / 0.35. :func:`~.units.balance_parts` plans with them.
 """
 
 from __future__ import annotations

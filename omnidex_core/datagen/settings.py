@@ -31,7 +31,7 @@ __all__ = ["GenerateConfig", "METHODS", "Method", "PART_PLANS", "PartPlan", "Ene
 #: and ours (both samplers with the semantic optimiser).
 Method = Literal["dexgraspnet", "dexgraspnet+tax_dfc", "dexgraspnet+ac", "omnidex"]
 METHODS: tuple[str, ...] = get_args(Method)
-#: How :func:`balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
+#: How :func:`.units.balance_parts` plans with the sampler's predicted votes (``GenerateConfig.part_plan``).
 PartPlan = Literal["count", "match", "votes"]
 PART_PLANS: tuple[str, ...] = get_args(PartPlan)
 
@@ -383,7 +383,7 @@ class GenerateConfig(BaseModel):
     part_plan: PartPlan = Field(
         "match", description="omnidex with balance_parts: 'match' balances the planned grasps per part and gives "
         "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
-        "votes instead; 'count' balances the planned grasps only (datagen.planning, pipeline.balance_parts; "
+        "votes instead; 'count' balances the planned grasps only (datagen.planning, units.balance_parts; "
         "docs/datagen.md, \"Planning by the predicted vote\")")
     object_sdf: SdfGeometry = Field(
         "mesh", description="what the samplers, the optimiser and the pregrasp search measure the object by: its mesh, "

@@ -18,17 +18,16 @@ PyBullet loads the authored URDF directly (``HandAssets.urdf``). The cache root 
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..objects.paths import cache_root
 from .description import HandDescription, load_description
 
-__all__ = ["HandAssets", "generate_assets", "cache_root", "CACHE_ENV"]
+__all__ = ["HandAssets", "generate_assets"]
 
-CACHE_ENV = "OMNIDEX_CACHE"
 _FORMAT = 3  # bump when the generated files change
 
 
@@ -45,11 +44,6 @@ class HandAssets:
     tip_sites: tuple[str, ...]  # MJCF site per finger, in finger order
     tip_links: tuple[str, ...]  # link carrying each fingertip point
     tip_points: tuple[tuple[float, float, float], ...]  # fingertip points in those links' frames
-
-
-def cache_root() -> Path:
-    env = os.environ.get(CACHE_ENV)
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "omnidex"
 
 
 def _set(obj, attr: str, value: float) -> None:

@@ -13,9 +13,10 @@ OBJECTS_ENV = "OMNIDEX_OBJECTS"
 
 
 def cache_root() -> Path:
-    """``$OMNIDEX_CACHE``, else ``~/.cache/omnidex`` (convex decompositions, SDF grids)."""
+    """``$OMNIDEX_CACHE`` (``~`` expanded), else ``~/.cache/omnidex``: every cache of the package (convex
+    decompositions, SDF grids, generated hand assets, simulator pieces)."""
     env = os.environ.get(CACHE_ENV)
-    return Path(env) if env else Path.home() / ".cache" / "omnidex"
+    return Path(env).expanduser() if env else Path.home() / ".cache" / "omnidex"
 
 
 def objects_root() -> Path:

@@ -57,9 +57,10 @@ def _png_data_uri(img: np.ndarray) -> str:
 
 
 def _metrics_table(metrics) -> str:
-    from ..datagen.metrics import DATASET_COLUMNS, _cell
+    from ..datagen.report import DATASET_COLUMNS, format_cell
 
-    rows = "".join(f"<tr><th>{_e(f'{h} {a}'.rstrip())}</th><td class='num'>{_e(_cell(metrics, f, fmt))}</td></tr>"
+    rows = "".join(f"<tr><th>{_e(f'{h} {a}'.rstrip())}</th>"
+                   f"<td class='num'>{_e(format_cell(metrics, f, fmt))}</td></tr>"
                    for h, f, a, fmt in DATASET_COLUMNS)
     return f"<table>{rows}</table>"
 
@@ -122,7 +123,7 @@ def _distributions(tables) -> list[str]:
 
 
 def _success_plots(tables) -> list[str]:
-    from ..datagen.metrics import breakdown
+    from ..datagen.success import breakdown
     from .plots import bar_svg
 
     if tables.validation is None:

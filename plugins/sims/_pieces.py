@@ -13,7 +13,7 @@ __all__ = ["piece_files", "mass_properties", "matrix_to_xyzw"]
 
 def piece_files(pieces, name: str) -> list[Path]:
     """Write each convex piece once as an OBJ under the cache (content-addressed) and return the paths."""
-    from omnidex_core.hands.assets import cache_root
+    from omnidex_core.objects.paths import cache_root
 
     h = hashlib.sha1()
     for p in pieces:

@@ -62,10 +62,11 @@ def test_datagen_public_api_resolves():
 
 
 def test_datagen_settings_import_light():
-    """The settings (what the CLI, a manifest check and the later stages read) load no torch, mesh or simulator
-    library, and validate a job the way generation does."""
+    """The settings (what the CLI, a manifest check and the later stages read), the work units and the report
+    formatting load no torch, mesh or simulator library, and the settings validate a job the way generation does."""
     code = ("import sys; from omnidex_core.datagen import GenerateConfig; "
             "from omnidex_core.datagen.settings import OptimConfig, StatesConfig; "
+            "from omnidex_core.datagen.units import plan_units; from omnidex_core.datagen.report import format_table; "
             "c = GenerateConfig(objects=['mug'], types=[1], states={'squeeze_force': 4}); "
             "heavy = [m for m in ('torch', 'trimesh', 'mujoco', 'pyarrow', 'pandas') if m in sys.modules]; "
             "print(c.method, OptimConfig().steps, StatesConfig().squeeze_force, heavy)")

@@ -230,7 +230,7 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
     from types import SimpleNamespace
 
     from omnidex_core.datagen.configuration import DataGenError
-    from omnidex_core.datagen.pipeline import optim_config
+    from omnidex_core.datagen.hand_settings import optim_config
 
     assert optim_config({}, leap).weights.finger == 0.0  # LEAP's annotation leaves the finger term off
     assert optim_config({}, leap).weights.normal == 5.0 > EnergyWeights().normal  # and raises the normal term
@@ -259,7 +259,7 @@ def test_optimiser_settings_take_the_hand_annotation_weights_under_the_job_ones(
 def test_per_opposition_weights_go_hand_global_then_hand_opposition_then_job():
     from types import SimpleNamespace
 
-    from omnidex_core.datagen.pipeline import optim_config
+    from omnidex_core.datagen.hand_settings import optim_config
     from omnidex_core.hands.annotation import DataGenHints
 
     hints = DataGenHints(weights={"normal": 5.0, "touch": 2.0},
@@ -281,7 +281,7 @@ def test_squeeze_settings_go_hand_then_job_and_bad_hand_ones_name_the_hand():
     from types import SimpleNamespace
 
     from omnidex_core.datagen.configuration import DataGenError
-    from omnidex_core.datagen.pipeline import states_config
+    from omnidex_core.datagen.hand_settings import states_config
     from omnidex_core.hands.annotation import DataGenHints
 
     def hand(**states):

@@ -10,11 +10,13 @@ import pandas as pd
 import pytest
 import torch
 
-from omnidex_core.datagen.metrics import (DatasetMetrics, MetricsConfig, affordance_kl, ahd_matrix, ahd_score,
-                                          average_hausdorff, breakdown, dataset_metrics, format_breakdown,
-                                          format_table, kl_from_uniform,
-                                          pca_diversity, pose_std, qpos_features, quat_to_rotvec,
-                                          type_distribution)
+from omnidex_core.datagen.diversity import (affordance_kl, ahd_matrix, ahd_score, average_hausdorff, kl_from_uniform,
+                                            pca_diversity, pose_std, qpos_features, type_distribution)
+from omnidex_core.datagen.metrics import DatasetMetrics, dataset_metrics
+from omnidex_core.datagen.report import format_breakdown, format_table
+from omnidex_core.datagen.settings import MetricsConfig
+from omnidex_core.datagen.success import breakdown
+from omnidex_core.hands.rotation import quat_to_rotvec
 
 N_DOF = 4
 
@@ -191,7 +193,7 @@ def test_planned_affordance_kl_is_the_plans_own_and_realisation_adds_to_it():
     # one dataset's table shows it; the ablation's (methods without a plan) does not
     from rich.console import Console
 
-    from omnidex_core.datagen.metrics import DATASET_COLUMNS, format_table
+    from omnidex_core.datagen.report import DATASET_COLUMNS, format_table
     out = Console(width=100, record=True)
     out.print(format_table({"d": m}, columns=DATASET_COLUMNS))
     out.print(format_table({"d": m}))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from omnidex_core.datagen.pipeline import GenerateConfig
+from omnidex_core.datagen.settings import GenerateConfig
 from omnidex_core.datagen.settle import in_object_frame, settle_batch
 from omnidex_core.datagen.states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
 from omnidex_core.datagen.types import GraspBatch

@@ -165,7 +165,7 @@ def build_variant(cache_dir: Path | None = None) -> Path:
     import yaml
 
     from omnidex_core.hands import load_annotation
-    from omnidex_core.hands.assets import cache_root
+    from omnidex_core.objects.paths import cache_root
     from omnidex_core.hands.urdf import parse_urdf
 
     src = menagerie_leap_dir() / "right_hand.xml"
