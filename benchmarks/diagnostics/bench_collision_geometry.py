@@ -1,7 +1,7 @@
 """How far each object's collision geometry (the union of its convex pieces, what the simulators collide with) lies
 from its mesh (what the optimiser measures by default), and what that does to a dataset's grasps in the simulator.
 
-    python benchmarks/bench_collision_geometry.py runs/s20-leap15-b8 [--objects bowl_000,pan_000] [--sim mujoco]
+    python benchmarks/diagnostics/bench_collision_geometry.py DATASET [--objects bowl_000,pan_000] [--sim mujoco]
 
 Per object: the convex pieces; of points on the pieces' outer surface (area samples of each piece not inside
 another), the share more than 1 mm outside the mesh and the 90th / 99th percentile of that distance (the mesh's

@@ -2,7 +2,7 @@
 B grasps on a built-in object for N steps, single-threaded, for each baseline row. Prints seconds per batch, per
 100 steps, and the mean energy before/after.
 
-    python benchmarks/bench_datagen_baseline.py [--batch 64] [--steps 100] [--object mug_000] [--device cpu]
+    python benchmarks/diagnostics/bench_datagen_baseline.py [--batch 64] [--steps 100] [--object mug_000] [--device cpu]
 """
 
 from __future__ import annotations

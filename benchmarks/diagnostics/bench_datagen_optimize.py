@@ -1,7 +1,7 @@
 """Time the DataGen optimiser (+ derive_states + realised_semantics) on LEAP: a batch of B pinch grasps on a
 built-in object for the default number of steps, single-threaded. Prints seconds per batch and per grasp.
 
-    python benchmarks/bench_datagen_optimize.py [--batch 64] [--object screwdriver_001] [--steps N] [--profile]
+    python benchmarks/diagnostics/bench_datagen_optimize.py [--batch 64] [--object screwdriver_001] [--steps N] [--profile]
         [--count-ops] [--weights vote=1,...] [--vote-local N] [--device cpu|cuda]
 
 ``--count-ops``: Python-level tensor calls per steady-state step (a ``TorchFunctionMode`` over 8 and 40 steps

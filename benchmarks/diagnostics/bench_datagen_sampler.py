@@ -1,7 +1,7 @@
 """Sampler figures: time per 64 initial poses and acceptance rates (AC-Sampler + Tax-DFCSampler).
 
-    python benchmarks/bench_datagen_sampler.py                 # a few (object, type) pairs on LEAP and DLR-HIT II
-    python benchmarks/bench_datagen_sampler.py --sweep         # every built-in object x feasible type, batch 16
+    python benchmarks/diagnostics/bench_datagen_sampler.py                 # a few (object, type) pairs on LEAP and DLR-HIT II
+    python benchmarks/diagnostics/bench_datagen_sampler.py --sweep         # every built-in object x feasible type, batch 16
 
 Prints one line per (hand, object, type): part, contact acceptance (valid DFC / candidates), initial-pose acceptance
 (kept / candidates, after the best of the rolls), rounds, and milliseconds for f_config + contacts + 64 poses.

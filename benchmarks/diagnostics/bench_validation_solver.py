@@ -1,6 +1,6 @@
 """MuJoCo fc validation with the solver's settings changed: speed and verdicts against the protocol's settings.
 
-    python benchmarks/bench_validation_solver.py out/demo 30        # after `make demo`; first 30 grasps, one thread
+    python benchmarks/diagnostics/bench_validation_solver.py out/demo 30        # after `make demo`; first 30 grasps, one thread
 
 Each grasp is validated with the protocol's physics (reference/validation_protocols.md, section A; MuJoCo's
 Newton solver with its default iteration limits) and then with each variant below, on the same loaded model, so

@@ -1,6 +1,6 @@
 """The fc protocol with and without ``steady_stop`` on every grasp of a dataset: verdict agreement and speed.
 
-    python benchmarks/bench_validation_steady.py out/demo            # after `make demo`; MuJoCo, one thread
+    python benchmarks/diagnostics/bench_validation_steady.py out/demo            # after `make demo`; MuJoCo, one thread
 
 ``steady_stop`` ends a direction, passed, once the object rests under the load (FCProtocol docs); this prints how
 many grasps get a different verdict from the full 2 s hold and the validations per second of each. Plain figures,

@@ -1,6 +1,6 @@
 """Paired comparison of two datasets generated from the same job (same objects, types, seeds), by grasp id.
 
-    python benchmarks/compare_datasets.py runs/s5-b8-default runs/s6-b8-settle-keep2 [--sim mujoco] [--protocol fc]
+    python benchmarks/diagnostics/compare_datasets.py DATASET DATASET [--sim mujoco] [--protocol fc]
 
 Prints, over the grasp ids both datasets hold: each one's success rate, how many grasps the second gains and
 loses against the first, the same for the affordance match of all grasps, how many stored grasp states differ

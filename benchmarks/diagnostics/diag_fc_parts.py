@@ -1,7 +1,7 @@
 """Where a dataset's grasps sit relative to the object's centre of mass, and how the fc test fails the ones on
 parts far from it. Diagnostic only: the fc protocol's constants stay the benchmark's.
 
-    python benchmarks/diag_fc_parts.py runs/s20-leap15-b8 [--parts teapot_000/spout,mug_000/handle,...] [--n 80]
+    python benchmarks/diagnostics/diag_fc_parts.py DATASET [--parts teapot_000/spout,mug_000/handle,...] [--n 80]
         [--seed 0] [--squeeze 1.5,2,3] [--kp 3,10]
 
 Prints (1) fc success by the distance from the wrist to the object's centre of mass (grasp state, object frame),

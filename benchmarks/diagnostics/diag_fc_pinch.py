@@ -3,7 +3,7 @@ N holding grasps (by the dataset's stored MuJoCo fc verdicts) rerun in MuJoCo un
 generator cannot change, to tell which property of the contact the failures lack. Diagnostic only: the fc
 protocol's constants stay the benchmark's.
 
-    python benchmarks/diag_fc_pinch.py runs/s20-leap15-b8 [--types 8,9,20,23,24] [--n 30] [--seed 0]
+    python benchmarks/diagnostics/diag_fc_pinch.py DATASET [--types 8,9,20,23,24] [--n 30] [--seed 0]
         [--trace] [--kp 0.5,3,10] [--friction 0.6:0.02,1.5:0.02,0.6:0.2,1.5:0.2]
 
 ``--trace``: the object's displacement from its pose at the pregrasp reset (rotation in degrees, translation in mm)

@@ -1,13 +1,13 @@
 """By how many contact samples the kept grasps that miss their planned part lose the affordance vote.
 
-    python benchmarks/diag_vote_lead.py runs/s20-leap15-b8 [--protocol fc] [--top 12]
+    python benchmarks/diagnostics/diag_vote_lead.py DATASET [--protocol fc] [--top 12]
 
 The realised vote (``semantics.affordance_votes``) is the part with the most object samples within 3 mm of the
 hand; the optimiser's vote term asks the planned part to lead by ``EnergyWeights.vote_margin`` samples of a soft
 count. For the kept grasps (those that passed ``--protocol``) whose vote is another part, this prints how many
 there are, and per (object, planned part), most first: the grasps, the parts they voted for and the deficit of
 each (samples on the winning part minus samples on the planned one; small deficits are near-ties on a part's
-border, which a larger lead turns round: docs/datagen.md, "The vote's lead").
+border, which a larger lead turns round: docs/experiments.md).
 """
 
 from __future__ import annotations
