@@ -21,7 +21,7 @@ from ..errors import OmniDexError, validation_message
 
 __all__ = ["State", "state", "print_json", "console", "err_console", "ErrorReportingGroup", "UsageError",
            "one_line", "check_output_dir", "check_output_file", "check_writable_dir", "finite",
-           "check_dataset_writable"]
+           "check_dataset_writable", "check_dataset_dir"]
 
 
 class UsageError(OmniDexError):
@@ -168,6 +168,18 @@ def check_writable_dir(path: Path, what: str) -> None:
 def check_output_dir(path: Path, flag: str) -> None:
     """An output folder: an existing folder (resumed or added to) or a new one, somewhere writable."""
     check_writable_dir(path, flag)
+
+
+def check_dataset_dir(path: Path, flag: str) -> None:
+    """A dataset a job creates or resumes: a new or empty folder, or a dataset (never files of something else,
+    e.g. ``--out ''``, which is the current folder)."""
+    from ..dataset.store import MANIFEST_NAME
+
+    check_writable_dir(path, flag)
+    path = Path(path)
+    if path.is_dir() and not (path / MANIFEST_NAME).exists() and any(path.iterdir()):
+        raise UsageError(f"{flag} {str(path)!r}: the folder is not empty and is not an OmniDex dataset (no "
+                         f"{MANIFEST_NAME}); give a new or empty folder, or a dataset to resume")
 
 
 def check_output_file(path: Path, flag: str, suffixes: tuple[str, ...] = ()) -> None:

@@ -14,7 +14,6 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from ..config import SEED_MAX
 from ..errors import OmniDexError, validation_message
-from ..executors import EXECUTORS
 from ..taxonomy.vocab import OPPOSITIONS
 from ._common import (UsageError, check_dataset_dir, check_output_dir, check_writable_dir, console, err_console,
                       print_json, state)
@@ -363,8 +362,8 @@ def attach(app: typer.Typer) -> None:
         st.registry.get("hands", hand)
         if method not in METHODS:
             raise GenerateError(f"--method {method!r} is unknown; choose from {', '.join(METHODS)}")
-        if executor not in EXECUTORS:
-            raise GenerateError(f"--executor {executor!r} is unknown; choose {' or '.join(EXECUTORS)}")
+        if executor not in ("local", "ray"):
+            raise GenerateError(f"--executor {executor!r} is unknown; choose local or ray")
         if part_plan not in PART_PLANS:
             raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
         if object_sdf not in SDF_GEOMETRIES:
@@ -411,9 +410,8 @@ def attach(app: typer.Typer) -> None:
                                                     "comma-separated)."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
-        from ..datagen.metrics import load_dataset_tables, metrics_for_dataset
-        from ..datagen.report import DATASET_COLUMNS, format_breakdown, format_table
-        from ..datagen.success import BREAKDOWNS, breakdown
+        from ..datagen.metrics import (BREAKDOWNS, DATASET_COLUMNS, breakdown, format_breakdown, format_table,
+                                       load_dataset_tables, metrics_for_dataset)
 
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
@@ -460,7 +458,7 @@ def attach(app: typer.Typer) -> None:
     ):
         """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
         optimisation steps and seed."""
-        from ..datagen.report import format_table
+        from ..datagen.metrics import format_table
         from ..datagen.settings import METHODS
 
         st = state(ctx)

@@ -91,6 +91,12 @@ CASES = [
     C("gen-out-is-a-file", [*GEN, "--out", "afile"], 2, "--out afile: exists and is not a directory",
       setup=("file",)),
     C("gen-out-under-a-file", [*GEN, "--out", "afile/sub"], 2, "afile is a file, not a directory", setup=("file",)),
+    C("gen-out-empty-string", [*GEN, "--out", ""], 2, "--out '.': the folder is not empty and is not an OmniDex "
+      "dataset", setup=("file",)),
+    C("gen-out-foreign-folder", [*GEN, "--out", "objdir"], 2, "--out 'objdir': the folder is not empty",
+      setup=("foreign",)),
+    C("ablate-out-holds-a-foreign-folder", ["ablate", "--out", "abl", "--objects", "mug_000"], 2,
+      "--out 'abl/omnidex': the folder is not empty", setup=("foreign_ablate",)),
     C("gen-out-read-only", [*GEN, "--out", "ro/out"], 2, "is not writable", setup=("ro",), ro=True),
     C("gen-cache-under-a-file", GEN, 2, "$OMNIDEX_CACHE (the cache directory)", setup=("file",),
       env={"OMNIDEX_CACHE": "afile/cache"}),
@@ -245,6 +251,12 @@ def _setup(work: Path, names: tuple[str, ...], dataset: Path, stack: contextlib.
                     "manifest_schema": json.dumps({**m, "schema_version": 99}),
                     "manifest_field": json.dumps({**m, "seed": "many"})}[name]
             p.write_text(text)
+        elif name == "foreign":
+            (work / "objdir").mkdir()
+            (work / "objdir" / "notes.txt").write_text("mine\n")
+        elif name == "foreign_ablate":
+            (work / "abl" / "omnidex").mkdir(parents=True)
+            (work / "abl" / "omnidex" / "notes.txt").write_text("mine\n")
         elif name == "latin1":
             (work / "latin1.toml").write_bytes('hand = "leap" # caf\xe9\n'.encode("latin-1"))
         elif name == "badtoml":
