@@ -392,7 +392,7 @@ class GenerateConfig(BaseModel):
         "either way (docs/datagen.md, \"The optimiser on the simulator's geometry\")")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
     states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings over the "
-                                   "defaults (datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
+                                   "defaults (datagen.settings.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
                                    "{pad: 4}})")
 
     @field_validator("states")

@@ -314,14 +314,15 @@ class DataGenHints(_Strict):
     """How DataGen's optimiser should treat this hand where it differs from the defaults."""
 
     weights: dict[str, float | bool] = Field(default_factory=dict, description="energy weights "
-                                             "(omnidex_core.datagen.energies.EnergyWeights fields) used for this "
+                                             "(omnidex_core.datagen.settings.EnergyWeights fields) used for this "
                                              "hand unless the job sets them")
     weights_by_opposition: dict[Opposition, dict[str, float | bool]] = Field(
         default_factory=dict, description="weights for the grasps of one opposition over ``weights`` (a weight the "
         "job sets overrides these too)")
     states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings "
-                                   "(omnidex_core.datagen.states.StatesConfig fields, e.g. {squeeze_force_by_opposition: "
-                                   "{pad: 4}}) used for this hand unless the job sets them")
+                                   "(omnidex_core.datagen.settings.StatesConfig fields, e.g. "
+                                   "{squeeze_force_by_opposition: {pad: 4}}) used for this hand unless the job sets "
+                                   "them")
 
 
 PoseSpec = Union[dict[str, float], list[float]]
