@@ -24,6 +24,7 @@ from . import export_cmd
 from . import grasps_cmd
 from . import report_cmd
 from . import graspnet_cmd, grasp_cmd
+from . import reason_cmd
 from .job_settings import JOB_COMMANDS, job_default_map
 
 
@@ -93,6 +94,7 @@ grasps_cmd.attach(app)
 report_cmd.attach(app)
 graspnet_cmd.attach(app)
 grasp_cmd.attach(app)
+reason_cmd.attach(app)
 
 _plugin_commands_added = False
 

@@ -1,0 +1,212 @@
+"""The reasoner benchmark: the paper's table on the labelled set shipped with the package.
+
+    rows = run_bench(backend="offline", ablate=True)
+    print(format_bench(rows))
+
+Each row: ACC_coarse, ACC_fine, ACC_human, ACC_contact (the exact set of contacting fingers), the contact-link
+F1 (mean over grasps) and ACC_func (the affordance class), each accuracy with its 95 % Wilson interval, plus the
+milliseconds per grasp (inputs excluded; rendering excluded) and failed grasps. A failed grasp counts as wrong.
+The set's labels come from the definitions applied to the simulator's realised state (``labeller``); rows with a
+person's labels from renders (``human``) are also compared with the definitions (:func:`human_agreement`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections import defaultdict
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel
+
+from ..errors import ReasonerError
+from .backend import ReasoningBackend
+from .cache import ResponseCache
+from .inputs import GraspInputs, compute_inputs
+from .pipeline import Reasoner, ReasonOptions
+
+__all__ = ["BENCH_FILE", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow", "run_bench", "format_bench", "wilson",
+           "human_agreement"]
+
+BENCH_FILE = "bench_labels.jsonl"
+
+#: The paper's rows: name -> options.
+ABLATIONS: dict[str, ReasonOptions] = {
+    "single agent": ReasonOptions(agents="single", cot=False, rag=False),
+    "multi agent": ReasonOptions(cot=False, rag=False),
+    "multi, no vision": ReasonOptions(vision=False, cot=False, rag=False),
+    "multi, no finger info": ReasonOptions(fingers=False, cot=False, rag=False),
+    "multi, no contact info": ReasonOptions(contact=False, cot=False, rag=False),
+    "multi, no affordance info": ReasonOptions(affordance=False, cot=False, rag=False),
+    "multi + CoT": ReasonOptions(cot=True, rag=False),
+    "multi + RAG": ReasonOptions(cot=False, rag=True),
+    "multi + CoT + RAG": ReasonOptions(cot=True, rag=True),
+}
+DEFAULT_ROW = "multi + CoT + RAG"
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    if n == 0:
+        return (0.0, 0.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def load_bench(path: str | Path | None = None) -> list[dict[str, Any]]:
+    if path is None:
+        text = resources.files("omnidex_core.reasoner").joinpath("data", BENCH_FILE).read_text()
+        where = f"omnidex_core/reasoner/data/{BENCH_FILE}"
+    else:
+        p = Path(path)
+        if not p.is_file():
+            raise ReasonerError(f"--set {p}: no such file")
+        text, where = p.read_text(), str(p)
+    rows = []
+    for i, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            r = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise ReasonerError(f"{where}:{i}: not JSON: {exc}") from None
+        for key in ("id", "hand", "object", "realised_qpos", "coarse", "feix_id", "contact_fingers", "affordance"):
+            if key not in r:
+                raise ReasonerError(f"{where}:{i}: missing field {key!r}")
+        rows.append(r)
+    if not rows:
+        raise ReasonerError(f"{where}: the labelled set is empty")
+    return rows
+
+
+def bench_inputs(rows: list[dict[str, Any]]) -> list[GraspInputs]:
+    """H/O/C of every labelled grasp at its realised state (computed once; shared by every row of the table)."""
+    from ..objects.source import find_object
+    from ..plugins import registry
+
+    groups: dict[tuple[str, str], list[int]] = defaultdict(list)
+    for i, r in enumerate(rows):
+        groups[(r["hand"], r["object"])].append(i)
+    out: list[GraspInputs | None] = [None] * len(rows)
+    hands: dict[str, Any] = {}
+    for (hand_name, obj), idx in groups.items():
+        hand = hands.get(hand_name) or hands.setdefault(hand_name, registry().create("hands", hand_name))
+        asset = find_object(obj)
+        xs = compute_inputs(hand, asset, np.array([rows[i]["realised_qpos"] for i in idx]),
+                            grasp_ids=[rows[i]["id"] for i in idx])
+        for i, x in zip(idx, xs):
+            out[i] = x
+    return out  # type: ignore[return-value]
+
+
+class Metric(BaseModel):
+    value: float
+    lo: float
+    hi: float
+    n: int
+
+
+class BenchRow(BaseModel):
+    name: str
+    backend: str
+    model: str
+    options: dict[str, Any]
+    acc_coarse: Metric
+    acc_fine: Metric
+    acc_human: Metric
+    acc_contact: Metric
+    link_f1: float
+    acc_func: Metric
+    ms_per_grasp: float
+    failed: int
+
+
+def _metric(flags: list[bool]) -> Metric:
+    k, n = sum(flags), len(flags)
+    lo, hi = wilson(k, n)
+    return Metric(value=k / n if n else 0.0, lo=lo, hi=hi, n=n)
+
+
+def _f1(a: set[str], b: set[str]) -> float:
+    if not a and not b:
+        return 1.0
+    tp = len(a & b)
+    return 2 * tp / (len(a) + len(b)) if (a or b) else 1.0
+
+
+def score(rows: list[dict[str, Any]], preds) -> dict[str, Any]:
+    c, f, h, ct, fn, f1 = [], [], [], [], [], []
+    for r, p in zip(rows, preds):
+        ok = p.error is None
+        c.append(ok and p.coarse == r["coarse"])
+        f.append(ok and p.feix_id == r["feix_id"])
+        h.append(ok and p.human_like == r["human_like"])
+        ct.append(ok and set(p.contact_fingers) == set(r["contact_fingers"]))
+        fn.append(ok and p.affordance == r["affordance"])
+        f1.append(_f1(set(p.contact_links), set(r["contact_links"])) if ok else 0.0)
+    return dict(acc_coarse=_metric(c), acc_fine=_metric(f), acc_human=_metric(h), acc_contact=_metric(ct),
+                link_f1=float(np.mean(f1)) if f1 else 0.0, acc_func=_metric(fn))
+
+
+def run_bench(backend: str | ReasoningBackend = "offline", *, ablate: bool = False, rows=None, inputs=None,
+              model: str | None = None, api_base: str | None = None, cache: ResponseCache | None = None,
+              views=None, names: list[str] | None = None) -> list[BenchRow]:
+    from .dataset import make_backend
+
+    rows = rows if rows is not None else load_bench()
+    be = backend if isinstance(backend, ReasoningBackend) else make_backend(backend, model=model, api_base=api_base)
+    inputs = inputs if inputs is not None else bench_inputs(rows)
+    todo = names or (list(ABLATIONS) if ablate else [DEFAULT_ROW])
+    out = []
+    for name in todo:
+        opts = ABLATIONS[name]
+        reasoner = Reasoner(be, opts, cache, views)
+        reasoner.reason(inputs[0])  # warm-up (model load) outside the timing
+        t0 = time.perf_counter()
+        preds = [reasoner.reason(x) for x in inputs]
+        ms = (time.perf_counter() - t0) * 1000 / len(inputs)
+        out.append(BenchRow(name=name, backend=be.name, model=be.model, options=opts.model_dump(), ms_per_grasp=ms,
+                            failed=sum(p.error is not None for p in preds), **score(rows, preds)))
+    return out
+
+
+def format_bench(rows: list[BenchRow], n: int | None = None):
+    from rich.table import Table
+
+    t = Table(title=f"OmniDexReasoner on the labelled set ({rows[0].acc_fine.n if rows else 0} grasps)")
+    for col in ("row", "coarse", "fine", "human", "contact", "link F1", "func", "ms/grasp", "failed"):
+        t.add_column(col, justify="left" if col == "row" else "right")
+
+    def m(x: Metric) -> str:
+        return f"{x.value:.2f} [{x.lo:.2f}, {x.hi:.2f}]"
+
+    for r in rows:
+        t.add_row(r.name, m(r.acc_coarse), m(r.acc_fine), m(r.acc_human), m(r.acc_contact), f"{r.link_f1:.2f}",
+                  m(r.acc_func), f"{r.ms_per_grasp:.1f}", str(r.failed))
+    return t
+
+
+def human_agreement(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """How far the definitions' labels agree with a person's labels from renders (rows with ``human``)."""
+    hs = [r for r in rows if r.get("human")]
+    out: dict[str, Any] = {"n": len(hs)}
+    if not hs:
+        return out
+    for key, fn in (("coarse", lambda r: r["human"].get("coarse") == r["coarse"]),
+                    ("fine_first", lambda r: r["human"].get("feix_id") == r["feix_id"]),
+                    ("fine_candidates", lambda r: r["feix_id"] in (r["human"].get("candidates") or
+                                                                    [r["human"].get("feix_id")])),
+                    ("contact_fingers", lambda r: set(r["human"].get("contact_fingers", [])) ==
+                     set(r["contact_fingers"])),
+                    ("intended_coarse", lambda r: r["human"].get("coarse") == r.get("intended_coarse")),
+                    ("intended_fine", lambda r: r["human"].get("feix_id") == r.get("intended_feix_id"))):
+        k = sum(bool(fn(r)) for r in hs)
+        lo, hi = wilson(k, len(hs))
+        out[key] = {"value": k / len(hs), "lo": lo, "hi": hi}
+    return out
