@@ -21,7 +21,11 @@ from ..errors import OmniDexError, validation_message
 
 __all__ = ["State", "state", "print_json", "console", "err_console", "ErrorReportingGroup", "UsageError",
            "one_line", "check_output_dir", "check_output_file", "check_writable_dir", "finite",
-           "check_dataset_writable", "check_dataset_dir"]
+           "check_dataset_writable", "check_dataset_dir", "MAX_WORKERS", "check_intact"]
+
+
+#: The most worker processes a local pool is asked for (a typo such as --workers 100000 would fork that many).
+MAX_WORKERS = 1024
 
 
 class UsageError(OmniDexError):
@@ -206,3 +210,16 @@ def check_dataset_writable(path: Path, what: str) -> None:
     if not _writable(path):
         raise UsageError(f"{what} {path}: the dataset directory is not writable (read-only); copy it somewhere "
                          "writable first")
+
+
+def check_intact(path: Path) -> None:
+    """A dataset a command adds to must have no corrupt part (it would read or count it): else the error names the
+    first and points at ``omnidex dataset check``, which regenerates them."""
+    from ..dataset import DatasetStore
+    from ..errors import DatasetError
+
+    bad = DatasetStore.open(path).check()
+    if bad:
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise DatasetError(f"{bad[0].path}: corrupt part: {bad[0].reason}{more}; run `omnidex dataset check {path}` "
+                           "to regenerate the corrupt parts first")

@@ -9,7 +9,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from ._common import check_dataset_writable, console, err_console, print_json
+from ._common import MAX_WORKERS, check_dataset_writable, console, err_console, print_json
 
 dataset_app = typer.Typer(help="Inspect grasp datasets.", no_args_is_help=True)
 
@@ -62,7 +62,7 @@ def _missing(store) -> dict[str, list[str]]:
 def check(path: Path = typer.Argument(..., help="Dataset directory."),
           dry_run: bool = typer.Option(False, "--dry-run", help="Only report; exit status 1 if a part is corrupt or "
                                        "missing."),
-          workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1,
+          workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, max=MAX_WORKERS,
                                       help="Worker processes for the regeneration."),
           json_: bool = typer.Option(False, "--json", help="Machine-readable report.")):
     """Find corrupt parts (size or sha256 unlike when written, unreadable Parquet) and planned units with no part;

@@ -8,7 +8,8 @@ import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
-from ._common import check_dataset_writable, check_writable_dir, console, err_console, print_json
+from ._common import (MAX_WORKERS, check_dataset_writable, check_intact, check_writable_dir, console, err_console,
+                      print_json)
 
 
 def _print_summary(summary: dict) -> None:
@@ -35,7 +36,7 @@ def attach(app: typer.Typer) -> None:
         path: Path = typer.Argument(..., help="Dataset directory."),
         sim: list[str] = typer.Option(["mujoco"], "--sim", help="Simulator plugin (repeat for several)."),
         protocol: list[str] = typer.Option(["fc"], "--protocol", help="fc | gravity6 (repeatable)."),
-        workers: int = typer.Option(1, "--workers", "-w", min=1, help="Worker processes."),
+        workers: int = typer.Option(1, "--workers", "-w", min=1, max=MAX_WORKERS, help="Worker processes."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Validate every grasp not yet validated; write results into the dataset; compare simulators."""
@@ -49,6 +50,7 @@ def attach(app: typer.Typer) -> None:
         for name in sim:
             registry().get("sims", name)
         check_dataset_writable(path, "DIR")
+        check_intact(path)
         check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
 
         with Progress(TextColumn("validating"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
