@@ -2,7 +2,7 @@
 Tax-DFCSampler -> optimise -> derive_states), before any filtering, on LEAP (or ``HAND``). Fixed seeds per
 (object, type).
 
-    OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/bench_datagen_fc.py
+    OBJS=bottle_001,mug_000 TYPES='[1,3,7,9,11,12,14,16,19,27,32]' B=4 python benchmarks/diagnostics/bench_datagen_fc.py
     OC='dict(steps=200)' SC='dict(squeeze_mode="depth")' ...   # OptimConfig / StatesConfig overrides
     HAND=leap_hifi ...                                            # another registered hand (default leap)
     HS='dict(edge_spacing=0.004)' ...                             # the hand annotation's surface_samples

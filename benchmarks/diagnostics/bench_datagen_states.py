@@ -1,8 +1,8 @@
 """Time ``derive_states`` (pregrasp search, squeeze) on optimised LEAP grasps, at the defaults and under StatesConfig
 overrides, on the same grasps; prints ms per unit and how many pregrasps each override changes.
 
-    python benchmarks/bench_datagen_states.py
-    python benchmarks/bench_datagen_states.py --states 'dict(path_checks=(0.33, 0.67), self_points_k=0, keep_joints_fallback=False)'
+    python benchmarks/diagnostics/bench_datagen_states.py
+    python benchmarks/diagnostics/bench_datagen_states.py --states 'dict(path_checks=(0.33, 0.67), self_points_k=0, keep_joints_fallback=False)'
 
 The default units are six hard ones for the pregrasp search (thin walls, pinches on a box edge, side types):
 pan, bowl, mug, box, hammer, spatula; one unit of ``--batch`` grasps each, fixed seeds. The optimisation runs

@@ -1,6 +1,6 @@
 """How well the part plan's prior (``datagen.planning``) predicts the realised affordance match, on datasets.
 
-    python benchmarks/bench_vote_prior.py runs/s9-b8-default runs/s9-b8-match-ray runs/s9-b8-vote-expected
+    python benchmarks/diagnostics/bench_vote_prior.py DATASET DATASET DATASET
 
 For every unit of the datasets (first occurrence of each (object, type, intended part)), the sampler is re-run
 with that unit's seed and size on its intended part, and the predicted share for the part (regions' rays,

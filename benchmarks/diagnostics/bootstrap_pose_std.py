@@ -3,7 +3,7 @@ the value, its bootstrap standard deviation (grasps resampled with replacement w
 keeps its count) and the per-object values. Two rows whose difference is within about their bootstrap SDs are not
 told apart by that many grasps.
 
-    python benchmarks/bootstrap_pose_std.py runs/s20-ablate-all/dexgraspnet runs/s20-ablate-all/omnidex
+    python benchmarks/diagnostics/bootstrap_pose_std.py DATASET DATASET
         [--draws 200] [--seed 0]
 """
 

@@ -1,6 +1,6 @@
 """The dataset metrics of several datasets pooled as one (e.g. one job split over objects into two runs).
 
-    python benchmarks/pooled_metrics.py runs/s9-b8-default runs/s9-leap10-count [--protocol fc] [--json]
+    python benchmarks/diagnostics/pooled_metrics.py DATASET DATASET [--protocol fc] [--json]
 
 Measured exactly as ``omnidex metrics`` measures one dataset (``metrics.metrics_for_dataset`` with a list of
 directories). Each unit's seed depends only on the job seed and its key, and parts are planned per object, so a
