@@ -14,9 +14,10 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from ..config import SEED_MAX
 from ..errors import OmniDexError, validation_message
+from ..executors import EXECUTORS
 from ..taxonomy.vocab import OPPOSITIONS
-from ._common import (UsageError, check_dataset_dir, check_output_dir, check_writable_dir, console, err_console,
-                      print_json, state)
+from ._common import (MAX_WORKERS, UsageError, check_dataset_dir, check_output_dir, check_writable_dir, console,
+                      err_console, print_json, state)
 
 
 class GenerateError(UsageError):
@@ -304,7 +305,8 @@ def attach(app: typer.Typer) -> None:
         protocol: str = typer.Option("fc", "--protocol", help="fc | gravity6"),
         executor: str = typer.Option("local", "--executor", help="local (process pool) | ray"),
         ray_address: Optional[str] = typer.Option(None, "--ray-address", help="Ray cluster (default: local Ray)."),
-        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, help="Worker processes."),
+        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, max=MAX_WORKERS,
+                                    help="Worker processes."),
         group: int = typer.Option(4, "--group", min=1, help="Units of one grasp type (on different objects) a "
                                   "worker optimises in one batch: the same grasps up to rounding, less time each."),
         seed: Optional[int] = typer.Option(None, "--seed", min=0, max=SEED_MAX,
@@ -362,8 +364,8 @@ def attach(app: typer.Typer) -> None:
         st.registry.get("hands", hand)
         if method not in METHODS:
             raise GenerateError(f"--method {method!r} is unknown; choose from {', '.join(METHODS)}")
-        if executor not in ("local", "ray"):
-            raise GenerateError(f"--executor {executor!r} is unknown; choose local or ray")
+        if executor not in EXECUTORS:
+            raise GenerateError(f"--executor {executor!r} is unknown; choose {' or '.join(EXECUTORS)}")
         if part_plan not in PART_PLANS:
             raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
         if object_sdf not in SDF_GEOMETRIES:
@@ -410,8 +412,9 @@ def attach(app: typer.Typer) -> None:
                                                     "comma-separated)."),
                 json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """Diversity, semantics and physics metrics of a dataset (the paper's table + the benchmark's)."""
-        from ..datagen.metrics import (BREAKDOWNS, DATASET_COLUMNS, breakdown, format_breakdown, format_table,
-                                       load_dataset_tables, metrics_for_dataset)
+        from ..datagen.metrics import load_dataset_tables, metrics_for_dataset
+        from ..datagen.report import DATASET_COLUMNS, format_breakdown, format_table
+        from ..datagen.success import BREAKDOWNS, breakdown
 
         if by is not None and by not in BREAKDOWNS:
             raise GenerateError(f"--by {by!r}: expected one of {', '.join(BREAKDOWNS)}")
@@ -444,7 +447,7 @@ def attach(app: typer.Typer) -> None:
         types: str = typer.Option("all", "--types"),
         per_type: int = typer.Option(4, "--per-type", min=1),
         batch: int = typer.Option(8, "--batch", min=1),
-        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1),
+        workers: int = typer.Option(os.cpu_count() or 1, "--workers", "-w", min=1, max=MAX_WORKERS),
         seed: Optional[int] = typer.Option(None, "--seed", min=0, max=SEED_MAX),
         steps: int = typer.Option(300, "--steps", min=1, help="Optimisation steps, the same for every row."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight of the omnidex row's "
@@ -458,7 +461,7 @@ def attach(app: typer.Typer) -> None:
     ):
         """The paper's dataset table: baseline, + Tax-DFCSampler, + AC-Sampler, ours; same objects, grasp budget,
         optimisation steps and seed."""
-        from ..datagen.metrics import format_table
+        from ..datagen.report import format_table
         from ..datagen.settings import METHODS
 
         st = state(ctx)

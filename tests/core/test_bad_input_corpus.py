@@ -78,6 +78,7 @@ CASES = [
     C("gen-per-type-zero", [*GEN, "--per-type", "0"], 2, "Invalid value for '--per-type'", usage=True),
     C("gen-batch-zero", [*GEN, "--batch", "0"], 2, "Invalid value for '--batch'", usage=True),
     C("gen-workers-zero", [*GEN, "--workers", "0"], 2, "Invalid value for '--workers'", usage=True),
+    C("gen-workers-unbounded", [*GEN, "--workers", "100000"], 2, "Invalid value for '--workers'", usage=True),
     C("gen-method", [*GEN, "--method", "bogus"], 2, "--method 'bogus' is unknown"),
     C("gen-executor", [*GEN, "--executor", "bogus"], 2, "--executor 'bogus' is unknown"),
     C("gen-part-plan", [*GEN, "--part-plan", "bogus"], 2, "--part-plan 'bogus' is unknown"),
