@@ -24,7 +24,7 @@ $(STAMP): pyproject.toml setup.py constraints.txt examples/omnidex-example-hand/
 	@echo "install [5/5] the example hand plugin (examples/omnidex-example-hand)"
 	@$(BIN)/python -m pip install -q -c constraints.txt -e examples/omnidex-example-hand
 	@touch $(STAMP)
-	@echo "installed: $(BIN)/omnidex
+	@echo "installed: $(BIN)/omnidex"
 
 test: $(STAMP)
 	OMP_NUM_THREADS=1 MUJOCO_GL=egl $(BIN)/python -m pytest -q
