@@ -8,7 +8,7 @@ from typing import Optional
 import typer
 
 from ..errors import OmniDexError
-from ._common import console
+from ._common import check_output_file, console
 
 grasps_app = typer.Typer(help="Look at a dataset's grasps.", no_args_is_help=True)
 
@@ -39,8 +39,7 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
 
     if grasp is not None and (obj is not None or type_ is not None or held):
         raise GraspsCommandError("--grasp names one grasp; give it alone, or pick by --object / --type / --held")
-    if out.suffix.lower() != ".png":
-        raise GraspsCommandError(f"--out {out}: the picture is a PNG file (name it *.png)")
+    check_output_file(out, "--out", (".png",))
     grasps = DatasetGrasps.open(path)
     if grasp is not None:
         rec = grasps.get(grasp)

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import typer
 
-from ..errors import OmniDexError
-from ._common import console, err_console
+from ._common import check_output_file, console, err_console
 
 
 def attach(app: typer.Typer) -> None:
@@ -21,8 +20,7 @@ def attach(app: typer.Typer) -> None:
         and part, and a gallery of rendered grasps; plots inline SVG, pictures inline PNG (MUJOCO_GL=egl)."""
         from ..report import build_report
 
-        if out.suffix.lower() not in (".html", ".htm"):
-            raise OmniDexError(f"--out {out}: the report is an HTML file (name it *.html)")
+        check_output_file(out, "--out", (".html", ".htm"))
         with err_console.status("report") as status:
             written = build_report(path, out, gallery=gallery, views=views,
                                    progress=lambda text: status.update(f"report: {text}"))
