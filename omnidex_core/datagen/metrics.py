@@ -35,8 +35,8 @@ only those whose validation succeeded; success, penetration and match rates alwa
   ``ahd_max_grasps`` grasps per object and ``ahd_max_points`` points per map are drawn without replacement with a
   seeded generator (``seed``, object name). The paper's table marks it lower-is-better although its text reads
   higher as wider coverage; we report the number and keep the table's arrow. :func:`contact_maps_from_grasps`
-  builds the maps from a grasps table: the object's 2048 seeded surface samples within ``semantics.DEFAULT_DELTA``
-  (3 mm) of a hand link at the grasp state (``semantics.contact_map``).
+  builds the maps from a grasps table: the object's ``settings.SEMANTIC_POINTS`` (2048) seeded surface samples
+  within ``settings.DEFAULT_DELTA`` (3 mm) of a hand link at the grasp state (``semantics.contact_map``).
 * ``kl_affordance`` -- per object, the distribution of ``affordance_vote`` (the part with most in-contact points)
   over the object's candidate parts, KL from uniform over those parts (same formula), averaged over objects with
   >= 1 voted grasp. Candidate parts: ``target_parts[object]`` when given (pass the same mapping for every row of an
@@ -70,7 +70,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .diversity import (affordance_kl, ahd_score, kl_from_uniform, pca_diversity, pose_std, qpos_features,
                         state_qpos, type_distribution, type_signature)
-from .settings import MetricsConfig
+from .settings import SEMANTIC_POINTS, MetricsConfig
 from .success import quality_rates
 
 __all__ = ["DatasetMetrics", "dataset_metrics", "contact_maps_from_grasps", "DatasetTables", "load_dataset_tables",
@@ -151,7 +151,7 @@ def _feasible(hand_name: str | None, feasible_type_ids: Sequence[int] | None
 
 
 def contact_maps_from_grasps(hand: Any, assets: Mapping[str, Any], grasps_df, *, delta: float | None = None,
-                             n_points: int = 2048, seed: int = 0, chunk: int = 64) -> dict[str, np.ndarray]:
+                             n_points: int = SEMANTIC_POINTS, seed: int = 0, chunk: int = 64) -> dict[str, np.ndarray]:
     """grasp_id -> (M, 3) object points in contact (the contact semantic map's labelled points) at each grasp's
     ``grasp_qpos``, from ``semantics.contact_map`` on ``n_points`` surface samples per object (the same samples
     for every grasp of an object, so identical contact regions give an AHD of exactly 0). ``assets``: object name

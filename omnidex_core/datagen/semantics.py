@@ -22,6 +22,7 @@ import torch
 
 from ..hands.rotation import quat_wxyz_to_rotmat
 from .energies import penetration_hand_into_object
+from .settings import DEFAULT_DELTA, SEMANTIC_POINTS
 from .types import GraspBatch, RealisedSemantics
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -30,8 +31,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["DEFAULT_DELTA", "ContactMap", "contact_map", "realised_semantics", "part_counts", "affordance_votes",
            "state_from_qpos", "intent_realised"]
-
-DEFAULT_DELTA = 0.003  # m: an object point within 3 mm of a link is in contact with it
 
 
 @dataclass
@@ -66,7 +65,7 @@ def _finger_of_link(hand: "HandModel") -> torch.Tensor:
 
 @torch.no_grad()
 def contact_map(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatch | torch.Tensor,
-                delta: float = DEFAULT_DELTA, n_points: int = 2048, seed: int = 0) -> ContactMap:
+                delta: float = DEFAULT_DELTA, n_points: int = SEMANTIC_POINTS, seed: int = 0) -> ContactMap:
     """Contact semantic map of the grasp states (``batch.grasp``, or a qpos tensor (B, 7 + n_dof)) on
     ``n_points`` object surface samples (deterministic for a given seed)."""
     qpos = batch.grasp if isinstance(batch, GraspBatch) else batch
@@ -99,7 +98,8 @@ def affordance_votes(counts, part_names) -> list[str]:
 
 @torch.no_grad()
 def realised_semantics(hand: "HandModel", asset: "ObjectAsset", batch: GraspBatch | torch.Tensor,
-                       delta: float = DEFAULT_DELTA, n_points: int = 2048, seed: int = 0) -> RealisedSemantics:
+                       delta: float = DEFAULT_DELTA, n_points: int = SEMANTIC_POINTS, seed: int = 0
+                       ) -> RealisedSemantics:
     """What each grasp state touches: links and fingers in contact, palm contact, in-contact points per part,
     affordance vote (part with the most in-contact points, "" when none) and the deepest interpenetration
     (max of object samples inside the hand and hand surface samples inside the object, m)."""

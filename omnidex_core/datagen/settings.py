@@ -25,7 +25,13 @@ from ..taxonomy.vocab import Opposition
 
 __all__ = ["GenerateConfig", "METHODS", "Method", "PART_PLANS", "PartPlan", "EnergyWeights", "OptimConfig",
            "StatesConfig", "ContactSamplerConfig", "InitialSamplerConfig", "DexGraspNetWeights", "BaselineConfig",
-           "MetricsConfig", "TypeSource"]
+           "MetricsConfig", "TypeSource", "DEFAULT_DELTA", "SEMANTIC_POINTS"]
+
+#: m: an object point within this distance of a hand link is in contact with it (the realised semantics, the contact
+#: maps and the optimiser's vote term).
+DEFAULT_DELTA = 0.003
+#: Object surface samples per object that the realised semantics (the affordance vote) and the contact maps count.
+SEMANTIC_POINTS = 2048
 
 #: The four rows of the paper's dataset table: the DexGraspNet-style baseline, + Tax-DFCSampler, + AC-Sampler,
 #: and ours (both samplers with the semantic optimiser).
@@ -82,10 +88,10 @@ class EnergyWeights(BaseModel):
     off_part_delta: float = Field(0.004, gt=0, description="m, the contact distance of off_part")
     vote: float = Field(1.0, ge=0, description="hinge on the realised affordance vote: relu(soft count of "
                         "in-contact object samples on the most-touched other part - soft count on the target "
-                        "part + vote_margin), counts in samples of the vote's density (2048 per object); "
+                        "part + vote_margin), counts in samples of the vote's density (SEMANTIC_POINTS per object); "
                         "energies.vote_margin. With OptimConfig.vote_start 0.67 (the default) it acts in the last "
                         "third of the steps; 0 = off (docs/datagen.md, 'the vote term')")
-    vote_delta: float = Field(0.003, gt=0, description="m, the contact distance of the vote (semantics.DEFAULT_DELTA)")
+    vote_delta: float = Field(DEFAULT_DELTA, gt=0, description="m, the contact distance of the vote (DEFAULT_DELTA)")
     vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
     vote_margin: float = Field(20.0, ge=0, description="samples the target part must lead by in the soft count "
                                "(the soft count and the realised vote's hard one differ by a few samples where a "
@@ -148,8 +154,8 @@ class OptimConfig(BaseModel):
                                   "pen_obj_rank_every steps; None = all local samples")
     pen_obj_rank_every: int = Field(4, ge=1, description="steps between exact rankings of the local samples (the "
                                     "hand moves well under a millimetre per step)")
-    vote_points: int = Field(2048, ge=1, description="object samples of the vote term (the realised vote's "
-                             "density: semantics.realised_semantics uses 2048)")
+    vote_points: int = Field(SEMANTIC_POINTS, ge=1, description="object samples of the vote term (the realised "
+                             "vote's density, SEMANTIC_POINTS)")
     vote_local: int = Field(256, ge=1, description="per grasp, the vote samples nearest the hand (re-chosen with "
                             "the penetration subset) that the vote term measures every step")
     vote_start: float = Field(0.67, ge=0, le=1, description="fraction of the steps after which the vote term "
