@@ -13,11 +13,12 @@ from typing import Any
 
 from ..errors import OmniDexError
 
-__all__ = ["JobCheckError", "check_job", "MAX_UNITS_PER_PAIR", "MAX_UNITS"]
+__all__ = ["JobCheckError", "check_job", "MAX_UNITS_PER_OBJECT", "MAX_UNITS"]
 
-#: Work units of one (object, grasp type) at most: the part planner compares a type's units pairwise, so a job
-#: beyond this would plan for hours before its first unit (raise ``--batch`` or split the job).
-MAX_UNITS_PER_PAIR = 1024
+#: Work units on one object at most: the part planner compares an object's units pairwise (its time grows with the
+#: square: ~5 s at 2,000 units, ~17 s at 4,000 on one core), so a job beyond this would plan for hours before its
+#: first unit (raise ``--batch`` or split the job).
+MAX_UNITS_PER_OBJECT = 2048
 #: Work units of one job at most (each is one Parquet part per table).
 MAX_UNITS = 200_000
 
@@ -57,10 +58,12 @@ def check_job(cfg: Any, out: Path | None = None, *, feasibility: bool = True) ->
     if not cfg.objects:
         raise JobCheckError("--objects names no object; give object names or 'all'")
     per_pair = math.ceil(cfg.per_type / cfg.batch)
-    if per_pair > MAX_UNITS_PER_PAIR:
-        raise JobCheckError(f"--per-type {cfg.per_type} with --batch {cfg.batch} is {per_pair} work units per "
-                            f"(object, grasp type); at most {MAX_UNITS_PER_PAIR} (raise --batch, or split the job)")
-    total = per_pair * len(cfg.objects) * len(cfg.types)
+    per_object = per_pair * len(cfg.types)
+    if per_object > MAX_UNITS_PER_OBJECT:
+        raise JobCheckError(f"--per-type {cfg.per_type} with --batch {cfg.batch} and {len(cfg.types)} grasp type(s) "
+                            f"is {per_object} work units per object; at most {MAX_UNITS_PER_OBJECT} (raise --batch, "
+                            "fewer --types, or split the job)")
+    total = per_object * len(cfg.objects)
     if total > MAX_UNITS:
         raise JobCheckError(f"the job has {total} work units ({len(cfg.objects)} objects x {len(cfg.types)} types x "
                             f"{per_pair}); at most {MAX_UNITS} (fewer --objects or --types, a larger --batch, or "
