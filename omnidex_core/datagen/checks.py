@@ -15,9 +15,9 @@ from ..errors import OmniDexError
 
 __all__ = ["JobCheckError", "check_job", "MAX_UNITS_PER_OBJECT", "MAX_UNITS"]
 
-#: Work units on one object at most: the part planner compares an object's units pairwise (its time grows with the
-#: square: ~5 s at 2,000 units, ~17 s at 4,000 on one core), so a job beyond this would plan for hours before its
-#: first unit (raise ``--batch`` or split the job).
+#: Work units on one object at most: the part planner compares an object's units pairwise, so its time grows with
+#: the square of them (benchmarks/diagnostics/bench_part_plan_size.py) and a job far beyond this would plan for
+#: hours before its first unit (raise ``--batch`` or split the job).
 MAX_UNITS_PER_OBJECT = 2048
 #: Work units of one job at most (each is one Parquet part per table).
 MAX_UNITS = 200_000
