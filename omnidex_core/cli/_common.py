@@ -97,9 +97,9 @@ def _os_message(exc: OSError) -> str:
 
 def one_line(exc: BaseException) -> str | None:
     """The one-line message of an error a user can cause; None for any other exception (a bug: a traceback)."""
-    from concurrent.futures.process import BrokenProcessPool
-
     from pydantic import ValidationError
+
+    pool = sys.modules.get("concurrent.futures.process")  # not loaded: no pool ran, so no pool broke
 
     if isinstance(exc, OmniDexError):
         return str(exc)
@@ -107,7 +107,7 @@ def one_line(exc: BaseException) -> str | None:
         return validation_message(exc, exc.title)
     if isinstance(exc, OSError) and exc.errno in _USER_ERRNOS:
         return _os_message(exc)
-    if isinstance(exc, BrokenProcessPool):
+    if pool is not None and isinstance(exc, pool.BrokenProcessPool):
         return ("a worker process died before finishing (killed by the OS, e.g. out of memory?); what finished is "
                 "kept: run the same command again to resume")
     return None

@@ -30,6 +30,21 @@ def _print_summary(summary: dict) -> None:
                           + (f": {', '.join(p['disagreements'])}" if p["disagreements"] else ""))
 
 
+def _pending(path: Path, sims: list[str], protocols: list[str]) -> bool:
+    """Whether some grasps of the dataset lack a verdict of one of ``sims`` x ``protocols`` (or its plan)."""
+    from ..dataset import DatasetStore
+    from ..dataset.records import GRASPS_TABLE, validation_table
+
+    store = DatasetStore.open(path)
+    units = store.completed_units(GRASPS_TABLE)
+    for s in sims:
+        for p in protocols:
+            t = validation_table(s, p)
+            if not units <= store.completed_units(t) or not units <= set(store.planned_units(t)):
+                return True
+    return False
+
+
 def attach(app: typer.Typer) -> None:
     @app.command("validate")
     def validate(
@@ -49,9 +64,10 @@ def attach(app: typer.Typer) -> None:
             get_protocol(p)
         for name in sim:
             registry().get("sims", name)
-        check_dataset_writable(path, "DIR")
+        if _pending(path, sim, protocol):  # a complete dataset is summarised, also on a read-only file system
+            check_dataset_writable(path, "DIR")
+            check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
         check_intact(path)
-        check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
 
         with Progress(TextColumn("validating"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                       TimeRemainingColumn(), console=err_console, disable=json_, transient=False) as bar:

@@ -183,3 +183,50 @@ def test_files_and_folders_written_are_readable_by_others(tmp_path, monkeypatch)
     assert (tmp_path / "r.png").stat().st_mode & 0o777 == 0o644
     assert folder.stat().st_mode & 0o777 == 0o755
     assert all(p.stat().st_mode & 0o777 == 0o644 for p in folder.iterdir())
+
+
+def test_validate_summarises_a_complete_read_only_dataset_and_writes_nothing(tmp_path, monkeypatch):
+    import contextlib
+    import shutil
+    import tempfile
+
+    work = Path(tempfile.mkdtemp(prefix="omnidex-ro-"))
+    work.chmod(0o755)
+    monkeypatch.chdir(work)
+    try:
+        r = runner.invoke(app, ["generate", "--out", "ds", "--objects", "mug_000", "--types", "2", "--per-type", "1",
+                                "--batch", "1", "--steps", "2", "--sim", "mujoco", "--workers", "1", "--json"])
+        assert r.exit_code == 0, r.output
+        # once with write access: the modules it loads are then loaded (this machine's Python may live where
+        # nobody cannot read); it has nothing to write either
+        assert runner.invoke(app, ["validate", "ds", "--sim", "mujoco"]).exit_code == 0
+        paths = sorted((work / "ds").rglob("*"), reverse=True)
+        for p in [*paths, work / "ds"]:
+            p.chmod(p.stat().st_mode & ~0o222)
+        before = {p: p.stat().st_mtime_ns for p in paths}
+
+        @contextlib.contextmanager
+        def unprivileged():  # root writes anywhere: run as nobody so that the modes apply
+            if os.geteuid() != 0:
+                yield
+                return
+            os.setegid(65534)
+            os.seteuid(65534)
+            try:
+                yield
+            finally:
+                os.seteuid(0)
+                os.setegid(0)
+
+        with unprivileged():
+            ok = runner.invoke(app, ["validate", "ds", "--sim", "mujoco", "--json"])
+            refused = runner.invoke(app, ["validate", "ds", "--sim", "mujoco", "--protocol", "gravity6"])
+        assert ok.exit_code == 0, ok.output
+        assert json.loads(ok.stdout)["skipped_units"] == 1
+        assert refused.exit_code == 2 and "the dataset directory is not writable" in refused.stderr
+        assert {p: p.stat().st_mtime_ns for p in paths} == before
+    finally:
+        for p in [work, *work.rglob("*")]:
+            if p.is_dir():
+                p.chmod(0o755)
+        shutil.rmtree(work)
