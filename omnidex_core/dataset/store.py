@@ -336,7 +336,7 @@ class DatasetStore:
         return list(targets)
 
     def _checked(self, path: Path) -> Path:
-        reason = self.part_problem(path, full=False)
+        reason = self.part_problem(path)
         if reason:
             raise DatasetError(f"{path}: corrupt part: {reason}; run `omnidex dataset check {self.root}` to find "
                                "and regenerate the corrupt parts")

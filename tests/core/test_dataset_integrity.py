@@ -58,6 +58,8 @@ def test_an_overwritten_part_of_the_same_size_is_found_by_its_hash(tmp_path):
     part.write_bytes(bytes(data))
     (bad,) = store.check()
     assert (bad.table, bad.key, bad.path) == ("grasps", "b", part) and "sha256" in bad.reason
+    with pytest.raises(DatasetError, match=rf"{part}: corrupt part: its sha256 differs"):
+        store.read("grasps")  # readers compare the hash too: a flipped value is not read as data
 
 
 def test_a_part_without_a_recorded_sum_is_read_through(tmp_path):
