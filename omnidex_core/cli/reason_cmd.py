@@ -45,6 +45,15 @@ def _options(agents: str, vision: bool, fingers: bool, contact: bool, affordance
                          cot=cot, rag=rag)
 
 
+def _views_for(backend, options):
+    """Views for a vision backend (rendered and cached per grasp), None otherwise."""
+    if not (backend.vision and options.vision):
+        return None
+    from ..reasoner.views import dataset_views
+
+    return dataset_views()
+
+
 def _backend_name(ctx: typer.Context, backend: Optional[str]) -> str:
     if backend:
         return backend
@@ -74,17 +83,27 @@ def run(ctx: typer.Context,
     """Reason every grasp of a dataset into its `reasoning` table (resumable: finished units are skipped)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from ..reasoner import reason_dataset
+    from ..reasoner import make_backend, reason_dataset
     from ._common import err_console
 
     opts = _options(agents, vision, fingers, contact, affordance, cot, rag)
-    name = _backend_name(ctx, backend)
-    with Progress(TextColumn("reasoning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                  console=err_console, disable=json_) as bar:
-        task = bar.add_task("reasoning", total=None)
-        result = reason_dataset(path, name, options=opts, model=model, api_base=api_base, table=table,
-                                workers=workers, limit=limit,
-                                views=None, progress=lambda done, total: bar.update(task, completed=done, total=total))
+    be = make_backend(_backend_name(ctx, backend), model=model, api_base=api_base)
+    bar = Progress(TextColumn("reasoning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                   console=err_console, disable=json_)
+    task = None
+
+    def progress(done: int, total: int) -> None:  # the bar starts with the first finished unit (bad input
+        nonlocal task                              # fails before anything is drawn)
+        if task is None:
+            bar.start()
+            task = bar.add_task("reasoning", total=total)
+        bar.update(task, completed=done, total=total)
+
+    try:
+        result = reason_dataset(path, be, options=opts, table=table, workers=workers, limit=limit,
+                                views=_views_for(be, opts), progress=progress)
+    finally:
+        bar.stop()
     if json_:
         print_json({"schema": 1, "dataset": str(path), "table": table, **result.to_json()})
         return

@@ -27,6 +27,7 @@ from ..errors import ReasonerError
 from .backend import ReasoningBackend
 from .cache import ResponseCache
 from .inputs import GraspInputs, compute_inputs
+from .kb import clear_query_cache
 from .pipeline import Reasoner, ReasonOptions
 
 __all__ = ["BENCH_FILE", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow", "run_bench", "format_bench", "wilson",
@@ -34,17 +35,19 @@ __all__ = ["BENCH_FILE", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow", 
 
 BENCH_FILE = "bench_labels.jsonl"
 
-#: The paper's rows: name -> options.
+#: The paper's rows: name -> options. The paper removes an input from the plain multi-agent chain; here each
+#: removal is taken from the full chain (CoT + RAG), where every input has something to feed (without retrieval
+#: the offline backend knows the types by name only, so finger info would have nothing to change).
 ABLATIONS: dict[str, ReasonOptions] = {
     "single agent": ReasonOptions(agents="single", cot=False, rag=False),
     "multi agent": ReasonOptions(cot=False, rag=False),
-    "multi, no vision": ReasonOptions(vision=False, cot=False, rag=False),
-    "multi, no finger info": ReasonOptions(fingers=False, cot=False, rag=False),
-    "multi, no contact info": ReasonOptions(contact=False, cot=False, rag=False),
-    "multi, no affordance info": ReasonOptions(affordance=False, cot=False, rag=False),
     "multi + CoT": ReasonOptions(cot=True, rag=False),
     "multi + RAG": ReasonOptions(cot=False, rag=True),
     "multi + CoT + RAG": ReasonOptions(cot=True, rag=True),
+    "  no vision": ReasonOptions(vision=False),
+    "  no finger info": ReasonOptions(fingers=False),
+    "  no contact info": ReasonOptions(contact=False),
+    "  no affordance info": ReasonOptions(affordance=False),
 }
 DEFAULT_ROW = "multi + CoT + RAG"
 
@@ -168,6 +171,7 @@ def run_bench(backend: str | ReasoningBackend = "offline", *, ablate: bool = Fal
         opts = ABLATIONS[name]
         reasoner = Reasoner(be, opts, cache, views)
         reasoner.reason(inputs[0])  # warm-up (model load) outside the timing
+        clear_query_cache()  # every grasp's query is embedded inside the timing
         t0 = time.perf_counter()
         preds = [reasoner.reason(x) for x in inputs]
         ms = (time.perf_counter() - t0) * 1000 / len(inputs)

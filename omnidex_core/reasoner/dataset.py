@@ -134,8 +134,11 @@ def reason_dataset(path: str | os.PathLike[str], backend: str | ReasoningBackend
                 a = dataset_object(store, obj)
                 assets[(obj, scale)] = a.at_scale(scale)
             asset = assets[(obj, scale)]
-            inputs = compute_inputs(hand, asset, np.stack([np.asarray(q, float) for q in grp["grasp_qpos"]]),
-                                    grasp_ids=list(grp["grasp_id"]))
+            qs = np.stack([np.asarray(q, float) for q in grp["grasp_qpos"]])
+            inputs = compute_inputs(hand, asset, qs, grasp_ids=list(grp["grasp_id"]))
+            if hasattr(views, "register"):
+                for gid, q in zip(grp["grasp_id"], qs):
+                    views.register(gid, hand, asset, q)
             if workers > 1:
                 with ThreadPoolExecutor(workers) as ex:
                     rows += list(ex.map(reasoner.reason, inputs))

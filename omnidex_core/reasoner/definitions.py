@@ -12,8 +12,9 @@ digits     every required digit of the type (on this hand) touches, and no digit
 thumb      a type whose thumb touches: the thumb is abducted (in front of the palm) or adducted      2
            (beside it) as the type says; a type without the thumb: the thumb does not touch
 phalanges  a type whose fingers touch with proximal phalanges (a wrap): some finger touches with a    1
-           proximal or middle phalanx; a type that touches with the distal pads only: no finger
-           touches with a proximal phalanx
+           proximal or middle phalanx; with middle phalanges (no proximal): some finger touches with a
+           middle phalanx and none with a proximal one; with the distal pads only: no finger touches
+           with a proximal or middle phalanx
 flexion    the mean flexion of the touching fingers lies in the band of the type's flexion level     1
            (extended 0-0.3, slight 0.1-0.5, medium 0.3-0.75, strong 0.55-1)
 size       the touched part's size (its smallest oriented-box extent; for a ``width`` range the      1
@@ -38,7 +39,7 @@ from dataclasses import dataclass, field
 from ..taxonomy import feasible_types, load_taxonomy
 from ..taxonomy.models import GraspType
 
-__all__ = ["GraspState", "Clause", "TypeDefinition", "DefinitionLabel", "type_definitions", "apply_definitions",
+__all__ = ["phalanx_kind", "GraspState", "Clause", "TypeDefinition", "DefinitionLabel", "type_definitions", "apply_definitions",
            "definition_text", "FLEXION_BANDS", "part_shape"]
 
 FLEXION_BANDS: dict[str, tuple[float, float]] = {"extended": (0.0, 0.3), "slight": (0.1, 0.5),
@@ -47,6 +48,13 @@ SIZE_SLACK = 0.2
 WEIGHTS = {"palm": 3.0, "digits": 3.0, "thumb": 2.0, "phalanges": 1.0, "flexion": 1.0, "size": 1.0, "shape": 1.0,
            "regions": 1.0}
 _SPHERES, _DISCS, _CYLINDERS = {11, 13, 26, 28}, {10, 12}, {1, 2, 3}
+
+
+def phalanx_kind(t: GraspType) -> str:
+    """How a type's fingers (not the thumb) touch: ``wrap`` (some with a proximal phalanx), ``middle`` (some with
+    a middle phalanx, none with a proximal one) or ``distal`` (distal pads / tips only)."""
+    links = {ln for d, c in t.contacts.items() if d != "thumb" for ln in c.links}
+    return "wrap" if "proximal" in links else "middle" if "middle" in links else "distal"
 
 
 def part_shape(size_mm: list[float]) -> str:
@@ -105,11 +113,12 @@ class TypeDefinition:
         elif "thumb" in s.digits:
             out.append("thumb")
         fingers = [d for d in s.digits if d != "thumb"]
-        wrap = any("proximal" in t.contacts[d].links for d in t.contacts if d != "thumb")
-        if wrap:
-            if fingers and not any(s.roles.get(d, set()) & {"proximal", "middle"} for d in fingers):
-                out.append("phalanges")
-        elif any("proximal" in s.roles.get(d, set()) for d in fingers):
+        kind = phalanx_kind(t)
+        low = any(s.roles.get(d, set()) & {"proximal", "middle"} for d in fingers)
+        mid = any("middle" in s.roles.get(d, set()) for d in fingers)
+        prox = any("proximal" in s.roles.get(d, set()) for d in fingers)
+        if fingers and ((kind == "wrap" and not low) or (kind == "middle" and (prox or not mid))
+                        or (kind == "distal" and low)):
             out.append("phalanges")
         lo, hi = FLEXION_BANDS[t.pose.flexion]
         if not lo <= s.mean_flexion() <= hi:
@@ -167,7 +176,7 @@ def type_definitions(hand_name: str, fingers: tuple[str, ...] | list[str]) -> li
 
 
 def _clause_texts(t: GraspType, required: list[str], allowed: list[str]) -> list[tuple[str, str]]:
-    wrap = any("proximal" in t.contacts[d].links for d in t.contacts if d != "thumb")
+    kind = phalanx_kind(t)
     r = t.object_size_mm
     lo, hi = FLEXION_BANDS[t.pose.flexion]
     out = [("palm", "palm touches" if t.palm_contact else "palm does not touch"),
@@ -175,8 +184,9 @@ def _clause_texts(t: GraspType, required: list[str], allowed: list[str]) -> list
             + (f" (optional: {', '.join(sorted(set(allowed) - set(required)))})" if set(allowed) - set(required)
                else "")),
            ("thumb", f"thumb {t.thumb}" if "thumb" in t.contacts else "thumb does not touch"),
-           ("phalanges", "fingers wrap with proximal or middle phalanges" if wrap
-            else "fingers touch with distal pads only, no proximal phalanx"),
+           ("phalanges", {"wrap": "fingers wrap with proximal or middle phalanges",
+                          "middle": "fingers touch with a middle phalanx, no proximal one",
+                          "distal": "fingers touch with distal pads only"}[kind]),
            ("flexion", f"finger flexion {t.pose.flexion} ({lo:.2f}-{hi:.2f})"),
            ("size", f"{r.dimension} {r.min:g}-{r.max:g} mm")]
     special = [(d, c.regions[0]) for d, c in t.contacts.items() if len(c.regions) == 1 and c.regions[0] != "pad"

@@ -39,7 +39,7 @@ class ReasonOptions(BaseModel):
     affordance: bool = True
     cot: bool = True
     rag: bool = True
-    k: int = Field(16, ge=1, description="documents retrieved (RAG)")
+    k: int = Field(24, ge=1, description="documents retrieved (RAG)")
 
     def label(self) -> str:
         if self.agents == "single":

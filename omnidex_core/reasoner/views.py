@@ -24,7 +24,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
     from ..objects.asset import ObjectAsset
 
-__all__ = ["ViewSettings", "grasp_views", "view_key", "to_png"]
+__all__ = ["ViewSettings", "grasp_views", "view_key", "to_png", "DatasetViews", "dataset_views"]
 
 
 class ViewSettings(BaseModel):
@@ -70,3 +70,23 @@ def grasp_views(hand: "HandModel", asset: "ObjectAsset", qpos: Sequence[float],
         tmp.write_bytes(data)
         os.replace(tmp, p)
     return out
+
+
+class DatasetViews:
+    """The pipeline's ``views`` callable for a dataset run: :func:`reason_dataset` registers each grasp's hand,
+    object and state before reasoning it; calling with the grasp's inputs renders (or reads) its views."""
+
+    def __init__(self, settings: ViewSettings | None = None):
+        self.settings = settings or ViewSettings()
+        self._grasps: dict[str, tuple] = {}
+
+    def register(self, grasp_id: str, hand, asset, qpos) -> None:
+        self._grasps[grasp_id] = (hand, asset, [float(v) for v in qpos])
+
+    def __call__(self, inputs) -> list[bytes]:
+        hand, asset, qpos = self._grasps.pop(inputs.grasp_id)
+        return grasp_views(hand, asset, qpos, self.settings)
+
+
+def dataset_views(settings: ViewSettings | None = None) -> DatasetViews:
+    return DatasetViews(settings)

@@ -52,12 +52,13 @@ def test_reasoning_rows_answer_every_field(inputs, bench_rows):
 
 
 def test_accuracy_on_the_sample_and_ablations_cost_what_they_feed(bench_rows, inputs):
-    names = ["multi + CoT + RAG", "multi, no contact info", "multi, no affordance info", "multi agent"]
+    names = ["multi + CoT + RAG", "  no contact info", "  no affordance info", "  no finger info", "multi agent"]
     rows = {r.name: r for r in run_bench("offline", rows=bench_rows, inputs=inputs, names=names)}
     full = rows["multi + CoT + RAG"]
     assert full.acc_contact.value >= 0.8 and full.acc_func.value >= 0.8 and full.acc_coarse.value >= 0.7
-    assert rows["multi, no contact info"].acc_contact.value < full.acc_contact.value - 0.2
-    assert rows["multi, no affordance info"].acc_func.value < full.acc_func.value - 0.2
+    assert rows["  no contact info"].acc_contact.value < full.acc_contact.value - 0.2
+    assert rows["  no affordance info"].acc_func.value < full.acc_func.value - 0.2
+    assert rows["  no finger info"].acc_fine.value < full.acc_fine.value
     assert rows["multi agent"].acc_fine.value < full.acc_fine.value  # no retrieval: names only
     assert 0 <= full.acc_fine.lo <= full.acc_fine.value <= full.acc_fine.hi <= 1
 

@@ -101,6 +101,7 @@ class LiteLLMBackend(ReasoningBackend):
 
     # -- the request -------------------------------------------------------------------------------------------
     def complete(self, request: AgentRequest) -> AgentReply:
+        os.environ.setdefault("LITELLM_LOCAL_MODEL_COST_MAP", "True")  # prices from the wheel, not the network
         import litellm
 
         key = self._key()
@@ -113,7 +114,9 @@ class LiteLLMBackend(ReasoningBackend):
         last = ""
         for attempt in range(self.max_retries + 1):
             try:
-                resp = litellm.completion(**kwargs)
+                with warnings.catch_warnings():  # litellm's own pydantic serializer noise
+                    warnings.filterwarnings("ignore", message="Pydantic serializer warnings")
+                    resp = litellm.completion(**kwargs)
             except Exception as exc:  # litellm maps every provider error onto its exception types
                 last = f"{type(exc).__name__}: {_clean(str(exc), key)}"
                 if not self._retryable(exc) or attempt == self.max_retries:
@@ -123,7 +126,9 @@ class LiteLLMBackend(ReasoningBackend):
             text = (resp.choices[0].message.content or "") if resp.choices else ""
             u = getattr(resp, "usage", None)
             try:
-                cost = float(litellm.completion_cost(completion_response=resp) or 0.0)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    cost = float(litellm.completion_cost(completion_response=resp) or 0.0)
             except Exception:  # unknown model prices
                 cost = 0.0
             usage = Usage(prompt_tokens=int(getattr(u, "prompt_tokens", 0) or 0),

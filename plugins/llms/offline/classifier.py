@@ -235,10 +235,17 @@ def _costs(d: TypeDefinition, obs: dict) -> dict[str, float]:
     else:
         out["thumb"] = _W["thumb"] * ("thumb" in dig)
     fingers = [x for x in dig if x != "thumb"]
-    wrap = any("proximal" in t.contacts[x].links for x in t.contacts if x != "thumb")
-    low = any(obs["roles"].get(x, set()) & {"proximal", "middle"} for x in fingers)
-    prox = any("proximal" in obs["roles"].get(x, set()) for x in fingers)
-    out["phalanges"] = _W["phalanges"] * ((bool(fingers) and not low) if wrap else prox)
+    links = {ln for x, c in t.contacts.items() if x != "thumb" for ln in c.links}
+    touched = set().union(*(obs["roles"].get(x, set()) for x in fingers)) if fingers else set()
+    if not fingers:
+        bad = False
+    elif "proximal" in links:  # a wrap: the fingers' inner phalanges touch
+        bad = not touched & {"proximal", "middle"}
+    elif "middle" in links:
+        bad = "proximal" in touched or "middle" not in touched
+    else:
+        bad = bool(touched & {"proximal", "middle"})
+    out["phalanges"] = _W["phalanges"] * bad
     lo, hi = FLEXION_BANDS[t.pose.flexion]
     out["flexion"] = _W["flexion"] * (not lo <= obs["flexion"] <= hi)
     r, v = t.object_size_mm, _size_value(d, obs)

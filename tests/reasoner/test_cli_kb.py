@@ -1,0 +1,98 @@
+"""The knowledge base, the written definitions, the errors, and the `omnidex reason` CLI."""
+
+from __future__ import annotations
+
+import json
+import pickle
+
+import pytest
+from typer.testing import CliRunner
+
+from omnidex_core.cli.main import app
+from omnidex_core.errors import BackendError, ReasonerError, ResponseInvalidError
+from omnidex_core.reasoner import PART_LABEL_AFFORDANCE, AFFORDANCE_CLASSES
+from omnidex_core.reasoner.definitions import GraspState, apply_definitions, type_definitions
+from omnidex_core.reasoner.kb import cache_dir, knowledge_base
+
+LEAP = ("index", "middle", "ring", "thumb")
+
+
+def test_kb_has_a_document_per_feasible_type_and_rules(tmp_path, monkeypatch):
+    monkeypatch.setenv("OMNIDEX_CACHE", str(tmp_path))
+    kb = knowledge_base("leap", LEAP)
+    types = [d for d in kb.documents if d.kind == "type"]
+    assert len(types) == 32 and 6 not in {d.feix_ids[0] for d in types}  # Prismatic 4 Finger: no little finger
+    assert any(d.doc_id == "rule:1-2" for d in kb.documents)  # Large vs Small Diameter
+    assert "Definition of 1 Large Diameter" in kb.type_document(1).text
+    emb = kb.embeddings
+    assert emb.shape == (len(kb.documents), 384)
+    assert list((tmp_path / "reasoner").glob("kb-*.npy"))  # cached on disk
+    hits = kb.retrieve(kb.type_document(24).text, k=3, kinds=("type",))
+    assert hits[0][0].doc_id == "type:24"
+
+
+def _state(**kw):
+    base = dict(palm=True, digits={"thumb", "index", "middle", "ring"},
+                roles={f: {"proximal", "middle", "distal"} for f in ("index", "middle", "ring")} | {"thumb": {"distal"}},
+                thumb_abducted=True, flexion={f: 0.8 for f in LEAP}, part_size_mm=[20.0, 22.0, 120.0],
+                aperture_mm=40.0)
+    base.update(kw)
+    return GraspState(**base)
+
+
+def test_definitions_tell_look_alikes_apart():
+    defs = type_definitions("leap", LEAP)
+    assert apply_definitions(_state(), defs).feix_name == "Small Diameter"
+    wide = _state(flexion={f: 0.5 for f in LEAP}, part_size_mm=[80.0, 80.0, 200.0])
+    assert apply_definitions(wide, defs).feix_name == "Large Diameter"
+    pinch = _state(palm=False, digits={"thumb", "index"}, roles={"thumb": {"distal"}, "index": {"distal"}},
+                   flexion={f: 0.3 for f in LEAP}, aperture_mm=20.0, part_size_mm=[10.0, 30.0, 40.0])
+    lab = apply_definitions(pinch, defs)
+    assert lab.feix_name == "Palmar Pinch" and lab.coarse == "precision" and lab.human_like and not lab.violated
+
+
+def test_affordance_table_uses_the_sixteen_classes():
+    assert len(AFFORDANCE_CLASSES) == 16 and set(PART_LABEL_AFFORDANCE.values()) <= set(AFFORDANCE_CLASSES)
+
+
+@pytest.mark.parametrize("cls", [ReasonerError, BackendError, ResponseInvalidError])
+def test_errors_survive_pickling(cls):
+    e = pickle.loads(pickle.dumps(cls("--model: backend 'x' needs a model name")))
+    assert type(e) is cls and str(e) == "--model: backend 'x' needs a model name"
+
+
+runner = CliRunner()
+
+
+def test_cli_reason_writes_and_reports(small_dataset):
+    res = runner.invoke(app, ["reason", str(small_dataset), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    assert doc["grasps"] == 9 and doc["failed"] == 0
+    res = runner.invoke(app, ["reason", str(small_dataset), "--json"])  # a rerun has nothing left to do
+    assert json.loads(res.stdout)["units_done"] == 0
+    gid = json.loads((small_dataset / "grasps" / "_plan.json").read_text())["units"][0] if \
+        (small_dataset / "grasps" / "_plan.json").exists() else None
+    from omnidex_core.dataset import DatasetStore
+
+    gid = DatasetStore.open(small_dataset).read("grasps").column("grasp_id")[0].as_py()
+    res = runner.invoke(app, ["reason", "show", str(small_dataset), "--grasp", gid, "--json"])
+    assert res.exit_code == 0, res.output
+    show = json.loads(res.stdout)
+    assert show["answer"]["grasp_id"] == gid and show["chain"]["retrieved"] and show["chain"]["taxonomy"]["reasoning"]
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["reason", "{ds}", "--agents", "three"], "--agents"),
+    (["reason", "{missing}"], "not an OmniDex dataset"),
+    (["reason", "{ds}", "--backend", "nope"], "unknown reasoning backend 'nope'"),
+    (["reason", "show", "{ds}", "--grasp", "no/such"], "--grasp"),
+    (["reason", "bench", "--set", "{missing}"], "--set"),
+])
+def test_cli_bad_input_is_one_line_and_exit_2(small_dataset, tmp_path, args, needle):
+    args = [a.format(ds=small_dataset, missing=tmp_path / "missing") for a in args]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 2, res.output
+    err = res.stderr.strip()
+    assert err.startswith("error:") and needle in err and len(err.splitlines()) == 1
+    assert not (small_dataset / "reasoning").exists()
