@@ -79,7 +79,7 @@ def attach(app: typer.Typer) -> None:
             r = meta["rows"]
             console.print(f"{out}: {sum(r.values())} grasps of hand {meta['hand']} "
                           f"(train {r['train']}, val {r['val']}, test {r['test']}) on "
-                          f"{sum(len(v) for v in meta['objects'].values())} objects")
+                          f"{len({o for v in meta['objects'].values() for o in v})} objects")
 
     @grp.command("train")
     def train(

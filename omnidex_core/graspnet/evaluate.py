@@ -146,13 +146,13 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     missing = sorted(set(objects) - set(test["object"]))
     if missing:
         raise GraspNetError(f"--objects: no test rows for {', '.join(missing)} in {data_dir}")
+    stores = {p: DatasetStore.open(p) for p in set(data.grasps["dataset"])}
+    assets = {o: dataset_object(stores[test.loc[test["object"] == o, "dataset"].iloc[0]], o) for o in objects}
     rng = np.random.default_rng(seed)
     pick = rng.permutation(len(test))[:rows] if rows and rows < len(test) else np.arange(len(test))
     test = test.iloc[np.sort(pick)].reset_index(drop=True)
     classify = _classifier()
     train_df = data.split("train")
-    stores = {p: DatasetStore.open(p) for p in set(data.grasps["dataset"])}
-    assets = {o: dataset_object(stores[test.loc[test["object"] == o, "dataset"].iloc[0]], o) for o in objects}
     trials: dict[str, list] = {m: [] for m in methods}
     diversity: dict[str, list] = {m: [] for m in methods if m != "datagen"}
     seconds: dict[str, float] = {m: 0.0 for m in methods}
