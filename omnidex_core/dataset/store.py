@@ -306,22 +306,35 @@ class DatasetStore:
             return f"not a readable Parquet file ({type(exc).__name__}: {' '.join(str(exc).split())})"
         return None
 
-    def check(self, tables: Iterable[str] | None = None) -> list[BadPart]:
-        """Every part of ``tables`` (default: all) that is not what was written (size, sha256, or unreadable)."""
+    def check(self, tables: Iterable[str] | None = None, *, record: bool = False) -> list[BadPart]:
+        """Every part of ``tables`` (default: all) that is not what was written (size, sha256, or unreadable).
+        ``record``: a readable part with no recorded sum (a crash between the part and its sum, or a dataset written
+        before sums) gets one now, where the folder is writable."""
         bad = []
         for t in (self.tables() if tables is None else tables):
             for f in self.part_files(t):
                 reason = self.part_problem(f)
                 if reason:
                     bad.append(BadPart(t, _unit_key(f.name), f, reason))
+                elif record and self.recorded_sum(f) is None:
+                    try:
+                        self._record_sum(f)
+                    except OSError:  # read-only: it is read through again next time
+                        pass
         return bad
+
+    def _record_sum(self, part: Path) -> None:
+        size, digest = _file_sum(part)
+        sums = part.parent / SUMS_DIR
+        sums.mkdir(exist_ok=True)
+        _atomic_write_text(sums / f"{part.name}.json", json.dumps({"size": size, "sha256": digest}))
 
     def repair(self, bad: Sequence[BadPart] | None = None) -> list[Path]:
         """Set corrupt parts aside (renamed to hidden ``.corrupt-*`` files, which readers skip) so that the units
         count as not done and a resume writes them again; returns the parts set aside. A corrupt part of a base
         table sets aside the unit in every table (its derived rows were made from it), one of a derived table
         (``<base>.<qualifier>``) only itself. Nothing is written when nothing is corrupt."""
-        bad = self.check() if bad is None else bad
+        bad = self.check(record=True) if bad is None else bad
         targets: dict[Path, None] = {}
         for b in bad:
             targets[b.path] = None

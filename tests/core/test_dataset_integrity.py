@@ -66,7 +66,11 @@ def test_a_part_without_a_recorded_sum_is_read_through(tmp_path):
     store = _store(tmp_path)  # e.g. written before sums existed, or a crash between the part and its sum
     for p in (store.table_dir("grasps") / "_sums").iterdir():
         p.unlink()
-    assert store.check() == []
+    assert store.check() == [] and store.recorded_sum(store.unit_path("grasps", "a")) is None
+    DatasetStore.create(store.root, seed=1, params={"job": "test"})  # a resume records the missing sums
+    assert store.recorded_sum(store.unit_path("grasps", "a"))["size"] == store.unit_path("grasps", "a").stat().st_size
+    for p in (store.table_dir("grasps") / "_sums").iterdir():
+        p.unlink()
     store.unit_path("grasps", "a").write_bytes(b"PAR1 not really")
     (bad,) = store.check()
     assert bad.key == "a" and "not a readable Parquet file" in bad.reason
