@@ -27,14 +27,14 @@ from _suite import Figure, add_suite_args, write_figures
 DEMO_JOB = ("--objects", "mug_000,bottle_000,hammer_000", "--types", "all", "--per-type", "2")
 SMOKE_JOB = ("--objects", "mug_000", "--types", "2", "--per-type", "1", "--batch", "1", "--steps", "2",
              "--workers", "1")
-#: (metric field, comparison, threshold, label): the DataGen issue's targets
+#: (metric field, comparison, threshold, label, value format, target as printed): the DataGen issue's targets
 TARGETS = (
-    ("success_rate", ">=", 0.75, "fc success of optimised grasps (before filtering)", "{:.1%}"),
-    ("mean_penetration_mm", "<", 1.0, "mean penetration", "{:.2f} mm"),
-    ("kl_type", "<=", 0.05, "KL(type)", "{:.3f}"),
-    ("kl_affordance", "<=", 0.06, "KL(affordance)", "{:.3f}"),
-    ("fingers_match_rate_kept", ">=", 0.90, "realised fingers match (kept)", "{:.1%}"),
-    ("affordance_match_rate_kept", ">=", 0.90, "realised affordance matches (kept)", "{:.1%}"),
+    ("success_rate", ">=", 0.75, "fc success of optimised grasps (before filtering)", "{:.1%}", ">= 75 %"),
+    ("mean_penetration_mm", "<", 1.0, "mean penetration", "{:.2f} mm", "< 1 mm"),
+    ("kl_type", "<=", 0.05, "KL(type)", "{:.3f}", "<= 0.05"),
+    ("kl_affordance", "<=", 0.06, "KL(affordance)", "{:.3f}", "<= 0.06"),
+    ("fingers_match_rate_kept", ">=", 0.90, "realised fingers match (kept)", "{:.1%}", ">= 90 %"),
+    ("affordance_match_rate_kept", ">=", 0.90, "realised affordance matches (kept)", "{:.1%}", ">= 90 %"),
 )
 RATE_TARGET = 2.0  # validated grasps per second on 2 CPU cores
 
@@ -75,12 +75,11 @@ def main() -> None:
           f"{json.dumps({k: round(v, 1) for k, v in (run.get('stage_seconds') or {}).items()})}")
     figures = [Figure("DataGen end to end", f"validated grasps/s ({run['validated']} grasps, {os.cpu_count()} CPUs)",
                       f"{rate:.2f} /s", f">= {RATE_TARGET:g} /s on 2 cores", rate >= RATE_TARGET)]
-    for key, op, thr, label, fmt in TARGETS:
+    for key, op, thr, label, fmt, target in TARGETS:
         v = metrics.get(key)
         ok = _ok(v, op, thr)
         shown = "-" if v is None else fmt.format(v)
-        print(f"{'met    ' if ok else 'not met'}  {label}: {shown} (target {op} {thr:g})")
-        target = f"{op} {fmt.format(thr)}" if "%" in fmt else f"{op} {thr:g}"
+        print(f"{'met    ' if ok else 'not met'}  {label}: {shown} (target {target})")
         figures.append(Figure("DataGen end to end", label, shown, target, ok))
     write_figures(args, figures)
 

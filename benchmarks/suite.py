@@ -1,5 +1,5 @@
 """The benchmark suite: every suite benchmark in turn, each making the small data it needs, then one table of the
-headline figures with their targets. ``make bench`` runs it (on 2 CPU cores about 10-20 minutes, most of it the
+headline figures with their targets. ``make bench`` runs it (6.5 minutes on 2 shared CPU cores, most of it the
 DataGen job).
 
     python benchmarks/suite.py            # the suite
