@@ -2,7 +2,7 @@
 ``fc`` validation), then ``omnidex metrics``; prints the throughput, the metrics and each target met or not.
 
     python benchmarks/bench_datagen.py                      # the demo's job: 3 objects, every LEAP type, 2 each
-    python benchmarks/bench_datagen.py -- --hand dlr_hit2 --objects all --per-type 8 --out runs/dlr
+    python benchmarks/bench_datagen.py -- --hand dlr_hit2 --objects all --per-type 8 --out out/dlr
     python benchmarks/bench_datagen.py --smoke              # one unit of one grasp, 2 optimisation steps
     python benchmarks/bench_datagen.py --device cuda -- ...   # synthesis on the GPU (benchmarks/gpu/check.sh)
 
