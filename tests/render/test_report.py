@@ -65,3 +65,17 @@ def test_renders_in_headless_chromium_without_console_errors(report):
     assert not console, console
     assert 'data-pictures-decoded="2"' in proc.stdout  # the page's load handler ran and both pictures decoded
     assert proc.stdout.count("<svg") == 6
+
+
+def test_a_dataset_without_validation_says_so(grasp_dataset, tmp_path):
+    import shutil
+
+    ds = tmp_path / "ds"
+    shutil.copytree(grasp_dataset, ds)
+    shutil.rmtree(ds / "validation.mujoco.fc")
+    out = tmp_path / "r.html"
+    r = runner.invoke(app, ["report", str(ds), "--out", str(out), "--gallery", "0"])
+    assert r.exit_code == 0, r.output
+    text = out.read_text()
+    assert "omnidex validate DIR" in text and "Success by" not in text
+    assert text.count("<svg") == 3 and "<img" not in text  # the distributions only; no gallery asked for
