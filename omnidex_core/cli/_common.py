@@ -126,6 +126,8 @@ class ErrorReportingGroup(TyperGroup):
                 raise
             from rich.markup import escape
 
+            message = "; ".join(ln.strip() for ln in message.splitlines() if ln.strip())  # one line, always
+
             err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
             raise typer.Exit(2) from None
 

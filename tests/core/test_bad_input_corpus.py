@@ -341,3 +341,25 @@ def test_bad_input(case: Case, dataset, monkeypatch):
 
 def test_the_corpus_is_large():
     assert len(CASES) >= 60 and len({c.id for c in CASES}) == len(CASES)
+
+
+def test_a_message_over_several_lines_prints_as_one_and_a_bug_keeps_its_traceback():
+    import typer
+
+    from omnidex_core.cli._common import ErrorReportingGroup
+    from omnidex_core.errors import DatasetError
+
+    mini = typer.Typer(cls=ErrorReportingGroup, pretty_exceptions_enable=False)
+
+    @mini.command("multi")
+    def multi():
+        raise DatasetError("first line\n  second line\n")
+
+    @mini.command("bug")
+    def bug():
+        raise ZeroDivisionError("a bug")
+
+    r = runner.invoke(mini, ["multi"])
+    assert r.exit_code == 2 and r.stderr == "error: first line; second line\n"
+    r = runner.invoke(mini, ["bug"])
+    assert r.exit_code == 1 and isinstance(r.exception, ZeroDivisionError)  # not hidden as a user error
