@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         v = getattr(main_row, field).value
         met = v >= thr
         figs.append(Figure("reasoner", label, f"{v:.3f}", f">= {thr}", met))
-        print(f"{label}: {v:.3f} (target >= {thr}) {'met' if met else 'NOT met'}")
+        print(f"{label}: {v:.4f} (target >= {thr}) {'met' if met else 'NOT met'}")
     write_figures(args, figs)
     return 0
 
