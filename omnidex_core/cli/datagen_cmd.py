@@ -425,10 +425,15 @@ def attach(app: typer.Typer) -> None:
                                    types=None if types is None else resolve_types(types, tables.hand))
         data = metrics_for_dataset(path, tables=tables)
         groups = breakdown(tables.grasps, tables.validation, by) if by else None
+        from ..reasoner.metrics import format_reasoning_metrics, reasoning_metrics
+
+        reasoned = reasoning_metrics(path, target_parts=tables.targets)  # None without a reasoning table
         if json_:
             doc = {"schema": 1, "dataset": str(path), "metrics": data.model_dump(mode="json")}
             if groups is not None:
                 doc["breakdown"] = {"by": by, "groups": [g.model_dump(mode="json") for g in groups]}
+            if reasoned is not None:
+                doc["reasoning"] = reasoned.model_dump(mode="json")
             print_json(doc)
             return
         console.print(format_table({path.name: data}, columns=DATASET_COLUMNS))
@@ -437,6 +442,10 @@ def attach(app: typer.Typer) -> None:
 
             # piped or redirected output is not cut to 80 columns (the type names and seven rates need ~90)
             (console if console.is_terminal else Console(width=120)).print(format_breakdown(groups, by))
+        if reasoned is not None:
+            from rich.console import Console
+
+            (console if console.is_terminal else Console(width=140)).print(format_reasoning_metrics(reasoned))
 
     @app.command("ablate")
     def ablate(

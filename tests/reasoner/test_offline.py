@@ -99,3 +99,15 @@ def test_empty_dataset_is_an_error(tmp_path):
     DatasetStore.create(tmp_path / "empty", seed=0)
     with pytest.raises(ReasonerError, match="no grasps"):
         reason_dataset(tmp_path / "empty", "offline")
+
+
+def test_metrics_report_agreement_and_kls_from_the_reasoning(small_dataset):
+    from omnidex_core.reasoner.metrics import reasoning_metrics
+
+    assert reasoning_metrics(small_dataset) is None  # no reasoning yet
+    reason_dataset(small_dataset, "offline")
+    m = reasoning_metrics(small_dataset)
+    assert m.grasps == 9 and m.answered == 9 and m.failed == 0
+    assert m.kl_type is not None and 0 <= m.kl_type <= np.log(32) + 1e-9
+    assert m.kl_affordance is not None and m.kl_affordance >= 0
+    assert m.type_agree_intended is not None and 0 <= m.fingers_agree <= 1
