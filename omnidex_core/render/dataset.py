@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,6 +48,7 @@ class DatasetGrasps:
     store: DatasetStore
     records: list[GraspRecord]
     verdicts: dict[str, list[tuple[str, bool]]]
+    _assets: dict = field(default_factory=dict, repr=False)  # (object, scale) -> ObjectAsset, loaded once
 
     @classmethod
     def open(cls, path: str | os.PathLike[str]) -> DatasetGrasps:
@@ -123,8 +124,7 @@ class DatasetGrasps:
         return compose_views(self.views(rec, **kwargs), self.caption(rec))
 
     def _asset(self, name: str, scale: float, load):
-        cache = self.__dict__.setdefault("_assets", {})
-        if (name, scale) not in cache:
+        if (name, scale) not in self._assets:
             asset = load(self.store, name)
-            cache[(name, scale)] = asset.scaled(scale) if scale != 1.0 else asset
-        return cache[(name, scale)]
+            self._assets[(name, scale)] = asset.scaled(scale) if scale != 1.0 else asset
+        return self._assets[(name, scale)]
