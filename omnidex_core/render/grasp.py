@@ -110,7 +110,10 @@ def compose_views(images: Sequence[np.ndarray], caption: str, *, columns: int | 
     n = len(images)
     cols = columns or int(np.ceil(np.sqrt(n)))
     rows = int(np.ceil(n / cols))
-    font = ImageFont.load_default(size=14)
+    try:
+        font = ImageFont.load_default(size=14)
+    except TypeError:  # Pillow < 10.1: the fixed bitmap font
+        font = ImageFont.load_default()
     chars = max(20, int(cols * w / 7.5))
     lines = [ln for para in caption.splitlines() for ln in (textwrap.wrap(para, chars) or [""])]
     band = 10 + 18 * len(lines) if lines else 0  # no caption, no band
