@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 import os
@@ -366,6 +367,8 @@ def attach(app: typer.Typer) -> None:
             raise GenerateError(f"--method {method!r} is unknown; choose from {', '.join(METHODS)}")
         if executor not in EXECUTORS:
             raise GenerateError(f"--executor {executor!r} is unknown; choose {' or '.join(EXECUTORS)}")
+        if executor == "ray" and importlib.util.find_spec("ray") is None:
+            raise GenerateError("--executor ray needs Ray, which is not installed: pip install omnidex[ray]")
         if part_plan not in PART_PLANS:
             raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
         if object_sdf not in SDF_GEOMETRIES:
