@@ -14,6 +14,7 @@ import json
 import os
 import time
 import uuid
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Callable
@@ -105,6 +106,9 @@ def reason_dataset(path: str | os.PathLike[str], backend: str | ReasoningBackend
         usage_total = have.get("usage", {})
     else:
         usage_total = {}
+    if options.vision and be.cacheable and not be.vision:
+        warnings.warn(f"model {be.model!r} of backend {be.name!r} takes no images: sending text only",
+                      UserWarning, stacklevel=2)
     done = store.completed_units(table)
     store.set_plan(table, units)
     reasoner = Reasoner(be, options, cache, views)

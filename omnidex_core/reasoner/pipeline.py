@@ -12,7 +12,7 @@ after one repair request ends the grasp as failed, its reason in the row's ``err
 
 from __future__ import annotations
 
-import json
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal
@@ -79,6 +79,7 @@ class Reasoner:
     cache: ResponseCache | None = None
     views: Callable[[GraspInputs], list[bytes]] | None = None
     usage: Usage = field(default_factory=Usage)
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     # -- one request with cache, validation and one repair -------------------------------------------------------
     def _ask(self, agent: str, payload: BaseModel, images: list[bytes], chain: dict[str, Any]) -> BaseModel:
@@ -106,10 +107,12 @@ class Reasoner:
             key = request_key(self.backend, req)
             hit = self.cache.get(key)
             if hit is not None:
-                self.usage.cached += 1
+                with self._lock:
+                    self.usage.cached += 1
                 return hit
         reply = self.backend.complete(req)
-        self.usage.add(reply.usage)
+        with self._lock:  # --workers: requests of one unit run in threads
+            self.usage.add(reply.usage)
         if key is not None and reply.data is not None:
             self.cache.put(key, reply)
         return reply

@@ -100,3 +100,24 @@ def test_openai_compatible_needs_a_base_url():
 
     with pytest.raises(OmniDexError, match="--api-base"):
         make_backend("openai_compatible", model="m")
+
+
+def test_a_vision_model_gets_the_views_as_png_data_urls(tmp_path, server, bench_rows, monkeypatch):
+    monkeypatch.setenv("OMNIDEX_CACHE", str(tmp_path / "cache"))
+    from omnidex_core.reasoner.views import ViewSettings, dataset_views
+
+    ds = write_dataset(tmp_path / "ds", bench_rows[:1], per_unit=1).root
+    be = make_backend("openai_compatible", model="qwen2.5-vl-7b-instruct", api_base=server.base_url, timeout_s=5.0,
+                      backoff_s=0.01)
+    assert be.vision
+    run = reason_dataset(ds, be, cache=False, workers=2,
+                         views=dataset_views(ViewSettings(n_views=2, width=64, height=48)))
+    assert run.failed == 0
+    first = server.requests[0]["messages"][1]["content"]
+    images = [p for p in first if p["type"] == "image_url"]
+    assert len(images) == 2 and images[0]["image_url"]["url"].startswith("data:image/png;base64,")
+    assert list((tmp_path / "cache" / "reasoner" / "views").rglob("*.png"))  # rendered once, cached
+    text_only = make_backend("openai_compatible", model="tiny-text-model", api_base=server.base_url)
+    assert not text_only.vision
+    with pytest.warns(UserWarning, match="takes no images"):
+        reason_dataset(ds, text_only, cache=False, table="reasoning.text")
