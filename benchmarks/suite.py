@@ -1,5 +1,5 @@
 """The benchmark suite: every suite benchmark in turn, each making the small data it needs, then one table of the
-headline figures with their targets. ``make bench`` runs it (6.5 minutes on 2 shared CPU cores, most of it the
+headline figures with their targets. ``make bench`` runs it (about 7 minutes on 2 shared CPU cores, most of it the
 DataGen job).
 
     python benchmarks/suite.py            # the suite
@@ -30,7 +30,9 @@ SUITE: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("objects / SDF", "bench_objects.py", ()),
     ("validation", "bench_validation.py", ()),
     ("DataGen end to end", "bench_datagen.py", ()),
+    ("reasoner", "bench_reasoner.py", ()),
 )
+# bench_graspnet.py speaks the same protocol; it joins the suite once its trained checkpoint ships with the package.
 
 
 def run_one(script: str, extra: tuple[str, ...], smoke: bool, out_json: Path) -> tuple[int, float]:
