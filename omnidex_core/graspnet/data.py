@@ -119,7 +119,7 @@ def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = 
         except DatasetError as exc:
             raise GraspNetError(str(exc)) from None
         if REASONING_TABLE not in store.tables():
-            raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason {path} first")
+            raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason run {path} first")
         _validation_table(store, sim)
 
 
@@ -130,7 +130,7 @@ def described_grasps(path: str | os.PathLike[str], sim: str | None = None) -> tu
 
     store = DatasetStore.open(path)
     if REASONING_TABLE not in store.tables():
-        raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason {path} first")
+        raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason run {path} first")
     vt = _validation_table(store, sim)
     g = store.read("grasps").to_pandas()
     v = store.read(vt, columns=["grasp_id", "success"]).to_pandas()

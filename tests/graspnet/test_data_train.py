@@ -42,7 +42,7 @@ def test_data_without_reasoning_says_so(tmp_path):
     ds = write_dataset(tmp_path / "ds", reasoning=False).root
     res = CliRunner().invoke(app, ["graspnet", "data", str(ds), "--out", str(tmp_path / "out")])
     assert res.exit_code == 2
-    assert f"run omnidex reason {ds} first" in res.output and len(res.output.strip().splitlines()) == 1
+    assert f"run omnidex reason run {ds} first" in res.output and len(res.output.strip().splitlines()) == 1
     assert not (tmp_path / "out" / "grasps.parquet").exists()
 
 
