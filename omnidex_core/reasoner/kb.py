@@ -136,24 +136,24 @@ class KnowledgeBase:
         return self.embeddings @ q
 
     def retrieve(self, query: str | np.ndarray, k: int = 8, kinds: tuple[str, ...] = ("type", "rule"),
-                 where: "Callable[[KBDocument], bool] | None" = None) -> list[tuple[KBDocument, float]]:
+                 where: "Callable[[KBDocument], int] | None" = None) -> list[tuple[KBDocument, float]]:
         """The ``k`` documents of the given kinds nearest the query (cosine similarity), best first; ``query`` may
-        be the result of :meth:`similarities`. ``where``: a metadata filter (documents that pass come first, the
-        rest fill up to ``k`` by similarity)."""
+        be the result of :meth:`similarities`. ``where``: a metadata score per document (how many of the query's
+        facts it contradicts): documents are ranked by it first, then by similarity."""
         sims = self.similarities(query) if isinstance(query, str) else query
         order = [i for i in np.argsort(-sims, kind="stable") if self.documents[i].kind in kinds]
         if where is not None:
-            order = [i for i in order if where(self.documents[i])] + [i for i in order if not where(self.documents[i])]
+            order.sort(key=lambda i: where(self.documents[i]))  # stable: similarity order within a score
         return [(self.documents[i], float(sims[i])) for i in order[:k]]
 
-    def type_matches(self, doc: KBDocument, palm: bool | None, digits: set[str] | None) -> bool:
-        """Metadata filter of a type document: its palm contact and digit set admit the observed ones."""
+    def type_mismatches(self, doc: KBDocument, palm: bool | None, digits: set[str] | None) -> int:
+        """Metadata score of a type document: how many of the observed palm contact and digit set it contradicts
+        (0 = both fit)."""
         if doc.kind != "type":
-            return False
+            return 2
         d = self.by_id[doc.feix_ids[0]]
-        if palm is not None and d.type.palm_contact != palm:
-            return False
-        return digits is None or d.required <= digits <= d.allowed
+        bad = int(palm is not None and d.type.palm_contact != palm)
+        return bad + int(digits is not None and not (d.required <= digits <= d.allowed))
 
     def type_document(self, feix_id: int) -> KBDocument:
         return next(d for d in self.documents if d.doc_id == f"type:{feix_id}")

@@ -191,7 +191,7 @@ class Reasoner:
         palm = ia.palm_contact if ia is not None else (contact.palm_contact if contact is not None else None)
         digits = set(ia.contact_fingers) if ia is not None else (set(contact.fingers) if contact is not None else None)
         types = kb.retrieve(sims, k=self.options.k, kinds=("type",),
-                            where=lambda d: kb.type_matches(d, palm, digits))
+                            where=lambda d: kb.type_mismatches(d, palm, digits))
         got = {d.feix_ids[0] for d, _ in types}
         rules = [(d, s) for d, s in kb.retrieve(sims, k=len(kb.documents), kinds=("rule",))
                  if set(d.feix_ids) <= got][: self.options.k]

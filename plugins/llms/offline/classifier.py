@@ -135,7 +135,7 @@ class OfflineBackend(ReasoningBackend):
         if p.cot and len(scored) > 1:  # a look-alike rule decides between the two best when they are close
             a, b = scored[0], scored[1]
             pair = tuple(sorted((a[2], b[2])))
-            if pair in rules and b[0] - a[0] < 1.0:
+            if pair in rules and b[0] - a[0] < 1e-9:
                 da, db = kb.by_id[a[2]], kb.by_id[b[2]]
                 rule = next((la for la in da.type.look_alikes if la.id == b[2]), None) or \
                     next((la for la in db.type.look_alikes if la.id == a[2]), None)
