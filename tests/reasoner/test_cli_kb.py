@@ -96,3 +96,19 @@ def test_cli_bad_input_is_one_line_and_exit_2(small_dataset, tmp_path, args, nee
     err = res.stderr.strip()
     assert err.startswith("error:") and needle in err and len(err.splitlines()) == 1
     assert not (small_dataset / "reasoning").exists()
+
+
+def test_classify_state_and_label_grasp_for_graspnet(bench_rows):
+    from omnidex_core.objects.source import find_object
+    from omnidex_core.plugins import registry
+    from omnidex_core.reasoner import classify_state, label_grasp
+    from omnidex_core.sim import GraspStates, HandPose
+
+    r = next(r for r in bench_rows if r["hand"] == "leap" and r["palm_contact"])
+    hand, asset = registry().create("hands", "leap"), find_object(r["object"])
+    lab = classify_state(hand, asset, r["realised_qpos"])
+    assert lab.coarse in ("power", "intermediate", "precision") and 1 <= lab.feix_id <= 33
+    pose = HandPose.from_qpos(r["realised_qpos"])
+    real = label_grasp(hand, asset, GraspStates(pose, pose, pose))
+    assert set(real.contact_fingers) & set(r["contact_fingers"])  # closing from the realised state holds it again
+    assert real.label.coarse in ("power", "intermediate", "precision") and len(real.qpos) == 7 + hand.n_dof
