@@ -24,7 +24,7 @@ in the realised affordance. With ``clear_keep`` < 1 only that fraction of the va
 farthest from any other part (the smaller of the two contacts' distances to the nearest of 4096 surface samples
 of the other parts) go on to the centre-of-mass ranking (at least ``n``; objects of one part: no effect). The
 default keeps half for pad and side opposition and every pair for palm opposition (``clear_keep_palm``): a wrap
-moved away from the body loses more stability than it gains in affordance (docs/datagen.md).
+moved away from the body loses more stability than it gains in affordance (docs/experiments.md).
 Exposure: a pair is dropped when either contact lies deeper than ``exposure_m`` inside the object's convex hull
 along every free direction near its normal (the inner wall or bottom of a mug, the body behind a handle: no room
 for a finger; see :func:`_exposed`), unless no pair is left.

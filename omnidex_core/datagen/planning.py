@@ -13,8 +13,8 @@ Tax-DFCSampler puts the hand shows this before any optimisation, in two ways tha
   part)`` (the optimiser's vote term realises some of the rest).
 
 The rest of each share goes to the other parts as the hits / votes did. Over 191 (object, type, part) units of
-three 5-object LEAP runs at 8 grasps per unit (``python benchmarks/bench_vote_prior.py runs/s9-b8-default
-runs/s9-b8-match-ray runs/s9-b8-vote-expected``; docs/datagen.md, "Planning by the predicted vote"), correlation
+three 5-object LEAP runs at 8 grasps per unit (``benchmarks/diagnostics/bench_vote_prior.py`` on one run per
+plan; docs/experiments.md), correlation
 with the unit's realised affordance match: rays 0.61, relaxed vote 0.78, average 0.78; among the parts of one type
 on one object (what the plan chooses between) 0.52 / 0.87 / 0.87; among the types planned on one part 0.24 /
 0.28 / 0.35. :func:`~.units.balance_parts` plans with them.

@@ -61,14 +61,14 @@ class EnergyWeights(BaseModel):
                           "62 / 66 / 57.5 %, affordance match 75 / 72.5 / 69.5 / 63.5 %, fingers match 90 / "
                           "89.5 / 85 / 80 % on 200 grasps of the optimiser benchmark set; off by default: on the "
                           "README's 15-object run weight 10 gave +3 points of fc for -3 of fingers and -4 of "
-                          "affordance match and 24 % less throughput; docs/datagen.md)")
+                          "affordance match and 24 % less throughput; docs/experiments.md)")
     edge: float = Field(300.0, ge=0, description="pad and side types only: sum over the designated links touching the "
                         "object (within 2 mm) of relu(edge_radius - distance from the link's point nearest the "
                         "object to the object's convex creases) (m), so precision contacts stay off sharp edges, "
                         "where the contact normal is undefined (energies.edge_contact; a wrap holds a box by its "
-                        "edges, so palm types are left out). Session 11, with the AC-Sampler's edge_clear_m, on the "
-                        "README's 15-object LEAP run: side types' fc 21.2 -> 24.7 %, pad 34.8 -> 36.0 %; on palm "
-                        "types it cost 4 points in a 5-object run (docs/datagen.md)")
+                        "edges, so palm types are left out). With the AC-Sampler's edge_clear_m, on the 15-object "
+                        "LEAP run: side types' fc 21.2 -> 24.7 %, pad 34.8 -> 36.0 %; on palm "
+                        "types it cost 4 points in a 5-object run (docs/experiments.md)")
     edge_radius: float = Field(0.004, gt=0, description="m, the edge term's clearance from a crease")
     pen: float = Field(300.0, ge=0, description="sum of depths of hand surface points inside the object (m)")
     pen_obj: float = Field(300.0, ge=0, description="sum of depths of object surface points inside the hand (m)")
@@ -78,7 +78,7 @@ class EnergyWeights(BaseModel):
                                 "(HandModel.surface_self_penetration over OptimConfig.spen_surface_k candidates "
                                 "per grasp, from OptimConfig.spen_surface_start on) (m); off by default: it "
                                 "removes most self-intersection but cost time and side types' fingers "
-                                "(docs/datagen.md)")
+                                "(docs/experiments.md)")
     joints: float = Field(100.0, ge=0, description="joint-limit violation sum (rad)")
     off_part: float = Field(0.0, ge=0, description="sum over object samples NOT on the target part of "
                             "relu(off_part_delta - distance to the hand's undesignated links) (m): keeps the "
@@ -90,31 +90,31 @@ class EnergyWeights(BaseModel):
                         "in-contact object samples on the most-touched other part - soft count on the target "
                         "part + vote_margin), counts in samples of the vote's density (SEMANTIC_POINTS per object); "
                         "energies.vote_margin. With OptimConfig.vote_start 0.67 (the default) it acts in the last "
-                        "third of the steps; 0 = off (docs/datagen.md, 'the vote term')")
+                        "third of the steps; 0 = off (docs/experiments.md)")
     vote_delta: float = Field(DEFAULT_DELTA, gt=0, description="m, the contact distance of the vote (DEFAULT_DELTA)")
     vote_tau: float = Field(0.001, gt=0, description="m, width of the soft contact indicator")
     vote_margin: float = Field(20.0, ge=0, description="samples the target part must lead by in the soft count "
                                "(the soft count and the realised vote's hard one differ by a few samples where a "
-                               "fingertip lies along a part's border; docs/datagen.md, 'The vote's lead')")
+                               "fingertip lies along a part's border; docs/experiments.md)")
     vote_hold_designated: bool = Field(True, description="the vote term does not push the designated links off "
                                        "the other parts (energies.vote_margin)")
     vote_hold_palm: bool = Field(True, description="with vote_hold_designated: the palm link, where designated, "
                                  "is held too (False: the vote may push the palm off the other parts while the "
                                  "designated finger links stay held; palm types on mug / teapot / drill / bowl, "
                                  "228 grasps: affordance match 53.1 -> 58.8 %, fc 47.4 -> 45.2 %; "
-                                 "docs/datagen.md)")
+                                 "docs/experiments.md)")
     palm: float = Field(1000.0, ge=0, description="palm types only: relu(distance from the palm link's collision "
                         "geometry to the nearest object sample - margin) (m), so the palm touches the object "
                         "somewhere even where the palm region cannot reach its target (energies.palm_touch; "
-                        "session 7: palm types realising palm contact DLR-HIT II 59 -> 94 %, LEAP 79 -> 96 %, "
+                        "palm types realising palm contact DLR-HIT II 59 -> 94 %, LEAP 79 -> 96 %, "
                         "DLR-HIT II KL(type) 0.061 -> 0.034 (weight 300: 70 %, 0.041), fc unchanged; "
-                        "docs/datagen.md)")
+                        "docs/experiments.md)")
     finger: float = Field(0.0, ge=0, description="palm types only (finger_all_types: every type): sum over the "
                           "designated fingers of relu(distance from the finger's links to the nearest object sample "
                           "- margin) (m), so every finger the type wraps touches the object somewhere "
                           "(energies.finger_touch). Off by default; DLR-HIT II's annotation sets 1000 (its palm "
                           "types' realised fingers 65 -> 88 %, KL(type) 0.054 -> 0.010; on LEAP it cost fc and "
-                          "time: docs/datagen.md)")
+                          "time: docs/experiments.md)")
     finger_all_types: bool = Field(False, description="the finger term for pad and side types too (their fingers "
                                    "are then pulled onto any part: affordance match -3 to -9 points on LEAP)")
     margin: float = Field(0.001, ge=0, description="m: contacts settle this far outside the surface (touch = "
@@ -139,7 +139,7 @@ class OptimConfig(BaseModel):
     weights_by_opposition: dict[Opposition, dict[str, float | bool]] = Field(
         default_factory=dict, description="weights that replace ``weights``' for the grasps of one opposition, e.g. "
         "{pad: {normal: 20}} (a strong normal term turns pinch pads to the object but costs palm and side grasps "
-        "their fingers; docs/datagen.md)")
+        "their fingers; docs/experiments.md)")
     n_object_points: int = Field(8192, ge=0, description="object surface samples for object-into-hand penetration "
                                  "(dense: 1024 on a 10 cm box leaves edges that MuJoCo sees 2-5 mm deep in the "
                                  "hand between samples)")
@@ -229,7 +229,7 @@ class StatesConfig(BaseModel):
     squeeze_force_by_opposition: dict[Opposition, float] = Field(
         default_factory=dict, description="squeeze_force for the grasps of one opposition, e.g. {pad: 4} (LEAP at "
         "{pad: 4, side: 4}: +7 of 200 on the optimiser benchmark set, but fc 53.4 -> 49.2 % on the README's "
-        "5-object run; docs/datagen.md, 'Squeeze force per opposition')")
+        "5-object run; docs/experiments.md)")
 
     @field_validator("squeeze_force_by_opposition")
     @classmethod
@@ -384,18 +384,18 @@ class GenerateConfig(BaseModel):
                          "touches the object with the intended fingers and part (datagen.settle; needs sim)")
     balance_parts: bool = Field(True, description="omnidex: plan each unit's target part so that every object's "
                                 "feasible parts get grasps as evenly as its types allow (the intended parts' KL "
-                                "from uniform 0.138 -> 0.040 on the README's 15-object run; docs/datagen.md); "
+                                "from uniform 0.138 -> 0.040 on the 15-object LEAP run; docs/experiments.md); "
                                 "False: each unit draws its part at random (f_config)")
     part_plan: PartPlan = Field(
         "match", description="omnidex with balance_parts: 'match' balances the planned grasps per part and gives "
         "each part the types the sampler's initial poses predict to realise it; 'votes' balances the predicted "
         "votes instead; 'count' balances the planned grasps only (datagen.planning, units.balance_parts; "
-        "docs/datagen.md, \"Planning by the predicted vote\")")
+        "docs/experiments.md, \"Planning by the predicted vote\")")
     object_sdf: SdfGeometry = Field(
         "mesh", description="what the samplers, the optimiser and the pregrasp search measure the object by: its mesh, "
         "or the union of its convex pieces, which the simulators collide with ('collision'; on hollow objects the "
         "pieces bridge part of the cavity). The semantics and the stored penetration are measured on the mesh "
-        "either way (docs/datagen.md, \"The optimiser on the simulator's geometry\")")
+        "either way (docs/experiments.md)")
     optim: dict[str, Any] = Field(default_factory=dict, description="optimiser settings")
     states: dict[str, Any] = Field(default_factory=dict, description="pregrasp / squeeze settings over the "
                                    "defaults (datagen.settings.StatesConfig fields, e.g. {squeeze_force_by_opposition: "

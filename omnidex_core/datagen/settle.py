@@ -17,7 +17,7 @@ is not always what was intended: a designated finger the object slid away from n
 therefore keeps a grasp's settled states only where :func:`keep_settled` says so (the settled grasp still touches
 the object, and it realises the intended fingers and part wherever the optimised one did).
 
-Measured on the README's 5-object LEAP run (1127 grasps, docs/datagen.md, "Physics settle"): MuJoCo fc 49.0 % as
+Measured on a 5-object LEAP run (1127 grasps, docs/experiments.md): MuJoCo fc 49.0 % as
 optimised, 54.8 % with every grasp settled but realised fingers (kept grasps) 93.5 -> 77.7 %, 51.9 % with the
 keep rule and fingers 95.4 %; on DLR-HIT II no gain (31.2 -> 30.4 %). It ties the stored grasps to one
 simulator's contact dynamics (the one named by ``GenerateConfig.sim``), which is why it is off by default.

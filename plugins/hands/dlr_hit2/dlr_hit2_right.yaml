@@ -304,7 +304,7 @@ pd_gains:
     Right_Little_1: {kp: 3.0, kd: 0.05}
 sim: {friction: [1.0, 0.005, 0.0001], armature: 0.001, damping: 0.01, frictionloss: 0.0, effort_scale: 1.0}
 # The finger term pulls every finger of a palm type onto the object: this hand's thumb otherwise stays 6-15 mm
-# off in power grasps (realised fingers 65 -> 88 %, KL(type) 0.054 -> 0.010 at 8 per unit; docs/datagen.md).
-# The normal term as for LEAP (docs/datagen.md "Per-opposition weights"): optimiser benchmark set, 216 grasps,
+# off in power grasps (realised fingers 65 -> 88 %, KL(type) 0.054 -> 0.010 at 8 per unit; docs/experiments.md).
+# The normal term as for LEAP (docs/experiments.md): optimiser benchmark set, 216 grasps,
 # normal 0.5 -> 5: fc 64 -> 76 (session 13's machine); pad grasps at 30 over 5: 81 -> 84, realised fingers the same.
 datagen: {weights: {finger: 1000, normal: 5.0}, weights_by_opposition: {pad: {normal: 30.0}}}

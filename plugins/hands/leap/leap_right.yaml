@@ -127,5 +127,5 @@ sim:
 # in pinches and roll the object past the fc test's 15 degrees while squeezing (optimiser benchmark set, 200 grasps:
 # normal 0.5 / 5 / 15 / 30 -> fc 59 / 62.5 / 64 / 69.5 %, realised fingers 93 / 92 / 85 / 82 %). Above 5 only the
 # pad types gain while palm and side types lose fingers, so pad grasps get 30 (pad 5 / 15 / 30 / 60 / 100 -> pad fc
-# 70 / 73 / 76 / 78 / 73 of 120, realised fingers 102 / 104 / 106 / 103 / 77; docs/datagen.md).
+# 70 / 73 / 76 / 78 / 73 of 120, realised fingers 102 / 104 / 106 / 103 / 77; docs/experiments.md).
 datagen: {weights: {normal: 5.0}, weights_by_opposition: {pad: {normal: 30.0}}}
