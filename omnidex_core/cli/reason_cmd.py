@@ -159,8 +159,9 @@ def show(ctx: typer.Context,
     console.print(f"inputs: fingers touching {', '.join(c.fingers) or 'none'}; palm {c.palm_contact}; "
                   f"a* = {c.vote_part or '-'} ({c.vote_affordance}); flexion "
                   + ", ".join(f"{k} {v:.2f}" for k, v in inputs.hand.flexion.items()))
-    for d in row.chain.get("retrieved", []):
-        console.print(f"  retrieved {d['doc_id']} ({d['score']:.2f})", highlight=False)
+    got = row.chain.get("retrieved", [])
+    if got:
+        console.print("retrieved: " + ", ".join(f"{d['doc_id']} ({d['score']:.2f})" for d in got), highlight=False)
     tax = row.chain.get("taxonomy", {})
     if tax.get("reasoning"):
         console.print(f"reasoning: {tax['reasoning']}", highlight=False)
