@@ -328,22 +328,22 @@ def attach(app: typer.Typer) -> None:
                                        "convex pieces the simulators collide with)."),
         weight: Optional[list[str]] = typer.Option(None, "--weight", help="Energy weight over the defaults, "
                                                    "NAME=VALUE (repeatable), e.g. --weight vote=0 --weight resist=10 "
-                                                   "(fields of datagen.energies.EnergyWeights); OPPOSITION.NAME=VALUE "
+                                                   "(fields of datagen.settings.EnergyWeights); OPPOSITION.NAME=VALUE "
                                                    "for the grasps of one opposition (pad, side, palm), e.g. "
                                                    "--weight pad.normal=30."),
         optim: Optional[list[str]] = typer.Option(None, "--optim", help="Optimiser setting over the defaults, "
                                                   "NAME=VALUE (repeatable), e.g. --optim vote_start=0.5 (numeric "
-                                                  "fields of datagen.optimize.OptimConfig)."),
+                                                  "fields of datagen.settings.OptimConfig)."),
         contacts: Optional[list[str]] = typer.Option(None, "--contacts", help="AC-Sampler setting over the "
                                                      "defaults, NAME=VALUE (repeatable), e.g. --contacts "
                                                      "clear_keep=0.5 (fields of datagen.contacts."
                                                      "ContactSamplerConfig)."),
         initial: Optional[list[str]] = typer.Option(None, "--initial", help="Tax-DFCSampler setting over the "
                                                     "defaults, NAME=VALUE (repeatable), e.g. --initial spread=3 "
-                                                    "(numeric fields of datagen.initial.InitialSamplerConfig)."),
+                                                    "(numeric fields of datagen.settings.InitialSamplerConfig)."),
         states: Optional[list[str]] = typer.Option(None, "--states", help="Pregrasp / squeeze setting over the "
                                                    "defaults, NAME=VALUE (repeatable; numeric fields of "
-                                                   "datagen.states.StatesConfig), OPPOSITION.squeeze_force=VALUE "
+                                                   "datagen.settings.StatesConfig), OPPOSITION.squeeze_force=VALUE "
                                                    "for one opposition, e.g. --states pad.squeeze_force=4."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
         from_manifest: Optional[Path] = typer.Option(None, "--from-manifest", help="Rerun the job a dataset's "
