@@ -14,7 +14,8 @@ first of its descriptions) asks each method for ``n`` grasps on a fresh partial 
                on the evaluated objects (validated or not), its intended fingers, part and type; measured from the
                dataset's own tables (no new optimisation).
 
-The learned methods get the same ``--refine`` steps of DataGen's energies (``infer.refine``). Per method:
+The learned methods get the same ``--refine`` steps of DataGen's energies (``infer.refine``; its touch term on
+the fingers the instruction names, as ``omnidex grasp`` reads them, else on those already near the object). Per method:
 GSR (fc protocol in the simulator), ACC_FC (realised contact fingers = the instructed set), ACC_GT (the
 Reasoner's classifier on the realised grasp gives the instructed Feix type), ACC_FA (the affordance vote is the
 instructed part), mean penetration (mm), diversity (mean pairwise distance of the normalised poses of one
@@ -123,7 +124,7 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     from ..dataset import DatasetStore
     from ..plugins import registry
     from ..sim.validate import dataset_object
-    from .infer import generate, object_cloud, realised, refine, validate
+    from .infer import generate, instructed_fingers, object_cloud, realised, refine, validate
     from .train import load_checkpoint
 
     unknown = sorted(set(methods) - set(METHODS))
@@ -186,7 +187,8 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
                     if len(chosen) == n:
                         break
                 st = _align([train_df.iloc[k] for k in chosen], train_centres, _bbox_centre(asset))
-            st = refine(hand, st, cloud=cloud, asset=asset, steps=refine_steps)
+            st = refine(hand, st, cloud=cloud, asset=asset, fingers=instructed_fingers(text, hand.fingers) or None,
+                        steps=refine_steps)
             seconds[m] += time.perf_counter() - t0
             sem = realised(hand, st.grasp, asset=asset)
             verdicts = validate(hand.name, asset, st, sim=sim)

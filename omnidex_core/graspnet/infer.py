@@ -86,9 +86,16 @@ def generate(model: "GraspDiffusion", codec: PoseCodec, cloud: np.ndarray | torc
 def instructed_fingers(text: str, fingers: Sequence[str]) -> tuple[str, ...]:
     """The hand's fingers an instruction names ("thumb and index finger" -> thumb, index); () when none."""
     words = set(re.findall(r"[a-z]+", text.lower()))
-    if words & {"all", "whole", "every"} and "finger" in " ".join(words):
-        return tuple(fingers)
-    return tuple(f for f in fingers if f.lower() in words)
+    named = tuple(f for f in fingers if f.lower() in words)
+    if named:
+        return named
+    counts = {"all": len(fingers), "every": len(fingers), "whole": len(fingers), "five": len(fingers),
+              "four": 4, "three": 3, "two": 2}
+    if words & {"finger", "fingers", "fingertips", "hand"}:
+        for word, k in counts.items():
+            if word in words and k >= len(fingers):  # "four fingers" on a four-finger hand: every finger
+                return tuple(fingers)
+    return ()
 
 
 def _near_fingers(hand: "HandModel", qpos: torch.Tensor, pts: torch.Tensor, within: float) -> list[tuple[str, ...]]:

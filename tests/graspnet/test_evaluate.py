@@ -1,0 +1,62 @@
+"""omnidex graspnet eval on the tiny checkpoint: every method's row, both denominators, the finger buckets; the
+shipped checkpoint loads for its hand."""
+
+from __future__ import annotations
+
+import json
+
+from typer.testing import CliRunner
+
+from omnidex_core.cli.main import app
+from omnidex_core.graspnet import default_checkpoint
+from omnidex_core.graspnet.evaluate import METHODS, summarise
+
+
+def test_summarise_both_denominators():
+    trials = [{"success": True, "fc": True, "gt": False, "fa": True, "penetration_mm": 1.0, "n_fingers": 2},
+              {"success": False, "fc": True, "gt": True, "fa": False, "penetration_mm": 3.0, "n_fingers": 2},
+              {"success": True, "fc": False, "gt": None, "fa": True, "penetration_mm": 2.0, "n_fingers": 5}]
+    s = summarise(trials)
+    assert s["gsr"] == 2 / 3 and s["acc_fc"] == 2 / 3 and s["acc_fc_success"] == 0.5
+    assert s["acc_gt"] == 0.5 and s["acc_gt_success"] == 0.0  # None (no label) is left out
+    assert s["penetration_mm"] == 2.0
+    assert s["gsr_by_fingers"] == {"2": {"trials": 2, "gsr": 0.5}, "4+": {"trials": 1, "gsr": 1.0}}
+
+
+def test_eval_cli(tiny_checkpoint, tiny_data):
+    res = CliRunner().invoke(app, ["graspnet", "eval", str(tiny_checkpoint), "--data", str(tiny_data), "--rows",
+                                   "1", "--n", "2", "--refine", "2", "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    assert doc["objects"] == ["cup_000"] and set(doc["methods"]) == set(METHODS)
+    for m in ("graspnet", "no_text", "retrieval"):
+        s = doc["methods"][m]
+        assert s["trials"] == 2 and 0 <= s["gsr"] <= 1 and "acc_fc_success" in s and s["diversity"] is not None
+    # the DataGen row reads the source dataset: all 6 planned cup grasps, 5 of them held
+    assert doc["methods"]["datagen"]["trials"] == 6 and abs(doc["methods"]["datagen"]["gsr"] - 5 / 6) < 1e-9
+
+
+def test_eval_refuses_training_objects(tiny_checkpoint, tiny_data):
+    res = CliRunner().invoke(app, ["graspnet", "eval", str(tiny_checkpoint), "--data", str(tiny_data),
+                                   "--objects", "mug_000"])
+    assert res.exit_code == 2 and "trained on" in res.output and "cup_000" in res.output
+
+
+def test_shipped_leap_checkpoint():
+    from omnidex_core.graspnet.train import load_checkpoint
+
+    ck = default_checkpoint("leap")
+    assert ck.is_file() and ck.stat().st_size <= 30e6
+    model, codec, info = load_checkpoint(ck, hand="leap")
+    assert codec.dim == 60 and info["epochs"] >= 1
+    assert not set(info["objects"]["train"]) & set(info["objects"]["test"])  # held-out objects stay held out
+
+
+def test_instructed_fingers():
+    from omnidex_core.graspnet.infer import instructed_fingers
+
+    F = ("index", "middle", "ring", "thumb")
+    assert instructed_fingers("pinch the mug's handle with thumb and index finger", F) == ("index", "thumb")
+    assert instructed_fingers("Four fingers and the palm wrap the body", F) == F
+    assert instructed_fingers("two fingers pinch the cap", F) == ()  # which two is not said
+    assert instructed_fingers("hold the bottle", F) == ()
