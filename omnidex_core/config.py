@@ -51,6 +51,10 @@ class StackConfig(_Strict):
     hand: str = Field("leap", description="hand plugin")
     sim: str = Field("mujoco", description="simulator plugin used for validation")
     reasoner: str = Field("offline", description="reasoning (LMM) backend plugin")
+    reasoner_model: str | None = Field(None, description="model the reasoning backend asks for (e.g. gpt-4o); "
+                                          "None: the backend's default")
+    reasoner_api_base: str | None = Field(None, description="base URL of the reasoning backend's server "
+                                             "(openai_compatible: vLLM, llama.cpp, Ollama)")
     objects: str = Field("builtin", description="object source plugin")
     encoders: EncodersConfig = Field(default_factory=EncodersConfig)
     seed: int = Field(0, ge=0, le=SEED_MAX, description="global random seed")

@@ -54,13 +54,14 @@ def _views_for(backend, options):
     return dataset_views()
 
 
-def _backend_name(ctx: typer.Context, backend: Optional[str]) -> str:
-    if backend:
-        return backend
-    try:
-        return state(ctx).config().reasoner
-    except Exception:  # no config: the default
-        return "offline"
+def _make_backend(ctx: typer.Context, backend: Optional[str], model: Optional[str], api_base: Optional[str]):
+    """The reasoning backend: the flags, else the stack config's ``reasoner`` / ``reasoner_model`` /
+    ``reasoner_api_base`` (a bad config file is an error, never a silent default)."""
+    from ..reasoner import make_backend
+
+    cfg = state(ctx).config()
+    return make_backend(backend or cfg.reasoner, model=model or cfg.reasoner_model,
+                        api_base=api_base or cfg.reasoner_api_base)
 
 
 @reason_app.command("run")
@@ -83,11 +84,11 @@ def run(ctx: typer.Context,
     """Reason every grasp of a dataset into its `reasoning` table (resumable: finished units are skipped)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from ..reasoner import make_backend, reason_dataset
+    from ..reasoner import reason_dataset
     from ._common import err_console
 
     opts = _options(agents, vision, fingers, contact, affordance, cot, rag)
-    be = make_backend(_backend_name(ctx, backend), model=model, api_base=api_base)
+    be = _make_backend(ctx, backend, model, api_base)
     bar = Progress(TextColumn("reasoning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                    console=err_console, disable=json_)
     task = None
@@ -126,7 +127,7 @@ def show(ctx: typer.Context,
     from ..dataset import DatasetStore
     from ..dataset.records import GRASPS_TABLE
     from ..plugins import registry
-    from ..reasoner import Reasoner, compute_inputs, make_backend
+    from ..reasoner import Reasoner, compute_inputs
     from ..sim.validate import dataset_object
 
     store = DatasetStore.open(path)
@@ -138,7 +139,7 @@ def show(ctx: typer.Context,
     asset = dataset_object(store, r["object"])
     qpos = np.asarray(r["grasp_qpos"], float)
     inputs = compute_inputs(hand, asset, qpos[None], grasp_ids=[grasp])[0]
-    be = make_backend(_backend_name(ctx, backend), model=model, api_base=api_base)
+    be = _make_backend(ctx, backend, model, api_base)
     views_written = []
     if out is not None:
         from ..reasoner.views import grasp_views

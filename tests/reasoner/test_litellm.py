@@ -121,3 +121,23 @@ def test_a_vision_model_gets_the_views_as_png_data_urls(tmp_path, server, bench_
     assert not text_only.vision
     with pytest.warns(UserWarning, match="takes no images"):
         reason_dataset(ds, text_only, cache=False, table="reasoning.text")
+
+
+def test_reason_cli_takes_backend_model_and_server_from_the_stack_config(tmp_path, server, bench_rows):
+    from typer.testing import CliRunner
+
+    from omnidex_core.cli.main import app
+
+    ds = write_dataset(tmp_path / "ds", bench_rows[:2], per_unit=2).root
+    cfg = tmp_path / "omnidex.toml"
+    cfg.write_text(f'reasoner = "openai_compatible"\nreasoner_model = "cfg-model"\n'
+                   f'reasoner_api_base = "{server.base_url}"\n')
+    res = CliRunner().invoke(app, ["--config", str(cfg), "reason", str(ds), "--no-vision", "--json"])
+    assert res.exit_code == 0, res.output
+    assert server.requests and all(r["model"] == "cfg-model" for r in server.requests)
+    t = _table(ds)
+    assert set(t["backend"]) == {"openai_compatible"} and set(t["model"]) == {"cfg-model"}
+    bad = tmp_path / "bad.toml"
+    bad.write_text('reasoner_model = 3\n')
+    res = CliRunner().invoke(app, ["--config", str(bad), "reason", str(ds)])
+    assert res.exit_code == 2 and "reasoner_model" in res.output  # a bad config is an error, not a default
