@@ -126,5 +126,5 @@ class DatasetGrasps:
     def _asset(self, name: str, scale: float, load):
         if (name, scale) not in self._assets:
             asset = load(self.store, name)
-            self._assets[(name, scale)] = asset.scaled(scale) if scale != 1.0 else asset
+            self._assets[(name, scale)] = asset.at_scale(scale)
         return self._assets[(name, scale)]
