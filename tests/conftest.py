@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -50,3 +51,24 @@ def make_registry():
         yield _make
     finally:
         _plugins.reset_registry(None)
+
+
+@contextlib.contextmanager
+def _as_nobody(on: bool = True):
+    """Run as ``nobody`` (effective ids) when root, so that file permissions apply; otherwise as is."""
+    if not on or os.geteuid() != 0:
+        yield
+        return
+    os.setegid(65534)
+    os.seteuid(65534)
+    try:
+        yield
+    finally:
+        os.seteuid(0)
+        os.setegid(0)
+
+
+@pytest.fixture
+def as_nobody():
+    """``with as_nobody(): ...`` runs the block without root's right to write anywhere (read-only cases)."""
+    return _as_nobody

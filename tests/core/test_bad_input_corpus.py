@@ -295,23 +295,10 @@ def _snapshot(root: Path) -> dict[str, tuple]:
             for p in root.rglob("*")}
 
 
-@contextlib.contextmanager
-def _unprivileged(on: bool):
-    """Run as ``nobody`` (effective ids) when root, so that permissions apply; otherwise as is."""
-    if not on or os.geteuid() != 0:
-        yield
-        return
-    os.setegid(65534)
-    os.seteuid(65534)
-    try:
-        yield
-    finally:
-        os.seteuid(0)
-        os.setegid(0)
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
-def test_bad_input(case: Case, dataset, monkeypatch):
+def test_bad_input(case: Case, dataset, monkeypatch, as_nobody):
     work = Path(tempfile.mkdtemp(prefix="omnidex-corpus-"))
     work.chmod(0o755)  # reachable by nobody (the ro cases)
     monkeypatch.chdir(work)
@@ -322,7 +309,7 @@ def test_bad_input(case: Case, dataset, monkeypatch):
         with contextlib.ExitStack() as stack:
             _setup(work, case.setup, dataset, stack)
             before = _snapshot(work)
-            with _unprivileged(case.ro):
+            with as_nobody(case.ro):
                 r = runner.invoke(app, case.args, env=env)
             after = _snapshot(work)
         assert r.exit_code == case.status, (r.output, r.exception)

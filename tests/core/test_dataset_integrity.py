@@ -191,8 +191,7 @@ def test_files_and_folders_written_are_readable_by_others(tmp_path, monkeypatch)
     assert all(p.stat().st_mode & 0o777 == 0o644 for p in folder.iterdir())
 
 
-def test_validate_summarises_a_complete_read_only_dataset_and_writes_nothing(tmp_path, monkeypatch):
-    import contextlib
+def test_validate_summarises_a_complete_read_only_dataset_and_writes_nothing(tmp_path, monkeypatch, as_nobody):
     import shutil
     import tempfile
 
@@ -211,20 +210,7 @@ def test_validate_summarises_a_complete_read_only_dataset_and_writes_nothing(tmp
             p.chmod(p.stat().st_mode & ~0o222)
         before = {p: p.stat().st_mtime_ns for p in paths}
 
-        @contextlib.contextmanager
-        def unprivileged():  # root writes anywhere: run as nobody so that the modes apply
-            if os.geteuid() != 0:
-                yield
-                return
-            os.setegid(65534)
-            os.seteuid(65534)
-            try:
-                yield
-            finally:
-                os.seteuid(0)
-                os.setegid(0)
-
-        with unprivileged():
+        with as_nobody():
             ok = runner.invoke(app, ["validate", "ds", "--sim", "mujoco", "--json"])
             refused = runner.invoke(app, ["validate", "ds", "--sim", "mujoco", "--protocol", "gravity6"])
         assert ok.exit_code == 0, ok.output
