@@ -97,6 +97,8 @@ def attach(app: typer.Typer) -> None:
                                               "config's encoders.pointcloud)."),
         d_model: int = typer.Option(128, "--width", min=16, max=1024, help="Transformer width."),
         layers: int = typer.Option(4, "--layers", min=1, max=24),
+        prediction: str = typer.Option("epsilon", "--prediction", help="epsilon (the noise) | sample (the clean "
+                                       "pose)"),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Train (or resume) a checkpoint with EMA weights; per-epoch losses go to CKPT.log.jsonl."""
@@ -112,6 +114,8 @@ def attach(app: typer.Typer) -> None:
             raise UsageError(f"--hand {hand_name}: {data} holds grasps of hand {meta['hand']!r}, not {hand_name!r}")
         check_output_file(out, "--out", (".pt",))
         dev = _device(device)
+        if prediction not in ("epsilon", "sample"):
+            raise UsageError(f"--prediction {prediction!r}: choose epsilon or sample")
         from ._common import state
 
         enc = encoder or state(ctx).config().encoders.pointcloud
@@ -124,7 +128,8 @@ def attach(app: typer.Typer) -> None:
                 bar.update(task, completed=done, total=total,
                            info=f"epoch {info['epoch']}/{epochs} loss {info['loss']:.3f}")
 
-            info = run_train(data, hand, out, cfg, {"point_encoder": enc, "d_model": d_model, "layers": layers},
+            info = run_train(data, hand, out, cfg, {"point_encoder": enc, "d_model": d_model, "layers": layers,
+                                                     "prediction": prediction},
                              device=dev, progress=progress)
         if json_:
             print_json(info)

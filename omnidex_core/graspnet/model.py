@@ -45,6 +45,8 @@ class ModelConfig(BaseModel):
     text_dim: int = 384
     p_uncond: float = Field(0.15, ge=0, le=1, description="training rows whose text is replaced by the null text")
     train_timesteps: int = 100
+    prediction: Literal["epsilon", "sample"] = Field("epsilon", description="what the network predicts: the noise "
+                                                     "(DDPM's epsilon) or the clean pose (x0, as DexGYS)")
     beta_schedule: str = "linear"
     beta_end: float = Field(0.1, description="with 100 steps: alphas_cumprod[-1] = 0.006 (the cosine schedule's "
                             "2e-7 makes the first sampling steps divide the noise error by 5e-4)")
@@ -80,7 +82,7 @@ def make_scheduler(kind: Literal["ddpm", "ddim", "dpm"], cfg: ModelConfig):
     from diffusers import DDIMScheduler, DDPMScheduler, DPMSolverMultistepScheduler
 
     common = dict(num_train_timesteps=cfg.train_timesteps, beta_schedule=cfg.beta_schedule, beta_end=cfg.beta_end,
-                  prediction_type="epsilon")
+                  prediction_type=cfg.prediction)
     if kind == "ddpm":
         return DDPMScheduler(**common, clip_sample=False)
     if kind == "ddim":
@@ -191,7 +193,7 @@ class GraspDiffusion(nn.Module):
 
     # -- denoiser ------------------------------------------------------------------------------------------
     def forward(self, x: torch.Tensor, t: torch.Tensor, cond: Condition) -> torch.Tensor:
-        """Noisy poses (B, pose_dim), timesteps (B,) -> predicted noise (B, pose_dim)."""
+        """Noisy poses (B, pose_dim), timesteps (B,) -> the predicted noise or clean pose (``cfg.prediction``)."""
         B, d = x.shape[0], self.cfg.d_model
         c = self.time_embed(self.time_proj(t.to(self.device)).to(x.dtype)) + cond.pooled
         h = self.inp(x).view(B, self.cfg.pose_tokens, d) + self.pos
@@ -202,19 +204,20 @@ class GraspDiffusion(nn.Module):
 
     def loss(self, x0: torch.Tensor, cond: Condition, scheduler=None, generator: torch.Generator | None = None
              ) -> torch.Tensor:
-        """DDPM noise-prediction MSE for clean poses (B, pose_dim)."""
+        """DDPM training MSE for clean poses (B, pose_dim): of the noise, or of the clean pose."""
         sch = scheduler or make_scheduler("ddpm", self.cfg)
         B = x0.shape[0]
         t = torch.randint(0, self.cfg.train_timesteps, (B,), generator=generator).to(self.device)
         noise = torch.randn(x0.shape, generator=generator).to(self.device)
         xt = sch.add_noise(x0, noise, t)
-        return ((self(xt, t, cond) - noise) ** 2).mean()
+        target = noise if self.cfg.prediction == "epsilon" else x0
+        return ((self(xt, t, cond) - target) ** 2).mean()
 
     @torch.no_grad()
     def sample(self, cond: Condition, *, steps: int = 10, guidance: float = 2.0, sampler: str = "ddim",
                n_point_tokens: int | None = None, generator: torch.Generator | None = None) -> torch.Tensor:
         """One clean pose per condition row (B, pose_dim). ``guidance`` w: 0 = the condition's own text only
-        (no guidance pass); w > 0 mixes in the null-text prediction: eps_u + (1 + w) (eps_c - eps_u)."""
+        (no guidance pass); w > 0 mixes in the null-text prediction: out_u + (1 + w) (out_c - out_u)."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; choose {', '.join(SAMPLERS)}")
         sch = make_scheduler(sampler, self.cfg)
