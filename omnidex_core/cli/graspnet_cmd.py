@@ -151,6 +151,7 @@ def attach(app: typer.Typer) -> None:
         refine: int = typer.Option(30, "--refine", min=0, help="Refinement steps (DataGen's energies)."),
         methods: str = typer.Option(",".join(("graspnet", "no_text", "retrieval", "datagen")), "--methods"),
         sim: str = typer.Option("mujoco", "--sim"),
+        guidance: float = typer.Option(2.0, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
         seed: int = typer.Option(0, "--seed"),
         markdown: bool = typer.Option(False, "--markdown", help="Print the table as Markdown."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable result."),
@@ -164,7 +165,7 @@ def attach(app: typer.Typer) -> None:
         with _bar("evaluating", json_) as bar:
             task = bar.add_task("eval", total=None, info="")
             res = run_eval(ckpt, data, objects=_names(objects, "--objects") or None, rows=rows, n=n,
-                           refine_steps=refine, sim=sim, seed=seed, methods=_names(methods, "--methods"),
+                           refine_steps=refine, sim=sim, seed=seed, guidance=guidance, methods=_names(methods, "--methods"),
                            progress=lambda d, t: bar.update(task, completed=d, total=t))
         if json_:
             print_json(res)
