@@ -31,8 +31,8 @@ SUITE: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("validation", "bench_validation.py", ()),
     ("DataGen end to end", "bench_datagen.py", ()),
     ("reasoner", "bench_reasoner.py", ()),
+    ("graspnet", "bench_graspnet.py", ()),
 )
-# bench_graspnet.py speaks the same protocol; it joins the suite once its trained checkpoint ships with the package.
 
 
 def run_one(script: str, extra: tuple[str, ...], smoke: bool, out_json: Path) -> tuple[int, float]:
