@@ -42,6 +42,7 @@ import pyarrow.parquet as pq
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import DatasetError, validation_message
+from ..fileio import TMP_PREFIX, atomic_write_text
 
 __all__ = ["DatasetStore", "Manifest", "SCHEMA_VERSION", "MANIFEST_NAME", "software_versions", "BadPart"]
 
@@ -49,7 +50,7 @@ SCHEMA_VERSION = 1
 MANIFEST_NAME = "manifest.json"
 PLAN_NAME = "_plan.json"
 SUMS_DIR = "_sums"
-_TMP_PREFIX = ".tmp-"
+_TMP_PREFIX = TMP_PREFIX
 _CORRUPT_PREFIX = ".corrupt-"
 _TABLE_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
 _TRACKED_DISTS = ("omnidex", "torch", "numpy", "pyarrow", "pytorch-kinematics", "trimesh", "mujoco", "pybullet",
@@ -99,12 +100,7 @@ def _file_sum(path: Path) -> tuple[int, str]:
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f"{_TMP_PREFIX}{uuid.uuid4().hex}-{path.name}")
-    with open(tmp, "w") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    atomic_write_text(path, text, fsync=True)
 
 
 def _unit_file(key: str) -> str:

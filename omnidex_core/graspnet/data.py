@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import json
 import os
-import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +33,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..errors import DatasetError, GraspNetError
+from ..fileio import atomic_target, atomic_write_text
 
 __all__ = ["DataParams", "GraspNetData", "build_data", "load_data", "data_meta", "check_sources", "SPLITS"]
 
@@ -63,21 +63,6 @@ def _grasps_schema() -> pa.Schema:
         ("feix_id", pa.int64()), ("feix_name", s), ("coarse", s), ("contact_fingers", ls), ("part", s),
         ("affordance", s), ("palm_contact", pa.bool_()), ("n_fingers", pa.int64()),
     ])
-
-
-def _atomic_parquet(table: pa.Table, path: Path) -> None:
-    tmp = path.with_name(f".tmp-{uuid.uuid4().hex}-{path.name}")
-    try:
-        pq.write_table(table, tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
-def _atomic_text(text: str, path: Path) -> None:
-    tmp = path.with_name(f".tmp-{uuid.uuid4().hex}-{path.name}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def _validation_table(store, sim: str | None) -> str:
@@ -240,10 +225,12 @@ def build_data(datasets: Sequence[str | os.PathLike[str]], out: str | os.PathLik
     meta = {"format": FORMAT, "version": 1, "hand": hand, "datasets": [str(Path(p).resolve()) for p in datasets],
             "objects": {s: sorted({r["object"] for r in rows if r["split"] == s}) for s in SPLITS},
             "rows": counts, "params": {**params.__dict__, "test_objects": list(params.test_objects)}}
-    _atomic_parquet(pa.Table.from_pylist(rows, schema=_grasps_schema()), out / GRASPS_FILE)
-    _atomic_parquet(pa.table({"object": clouds["object"], "cloud": pa.array(clouds["cloud"], pa.int64()),
-                              "points": pa.array(clouds["points"], pa.list_(pa.float32()))}), out / CLOUDS_FILE)
-    _atomic_text(json.dumps(meta, indent=2), out / META_FILE)
+    with atomic_target(out / GRASPS_FILE) as tmp:
+        pq.write_table(pa.Table.from_pylist(rows, schema=_grasps_schema()), tmp)
+    with atomic_target(out / CLOUDS_FILE) as tmp:
+        pq.write_table(pa.table({"object": clouds["object"], "cloud": pa.array(clouds["cloud"], pa.int64()),
+                                 "points": pa.array(clouds["points"], pa.list_(pa.float32()))}), tmp)
+    atomic_write_text(out / META_FILE, json.dumps(meta, indent=2))
     return meta
 
 

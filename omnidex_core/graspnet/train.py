@@ -23,7 +23,6 @@ import json
 import math
 import os
 import time
-import uuid
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -33,6 +32,7 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..errors import CheckpointError, GraspNetError
+from ..fileio import atomic_target, atomic_write_text
 from .data import GraspNetData, load_data
 from .model import GraspDiffusion, ModelConfig, make_scheduler
 from .pose import PoseCodec
@@ -66,12 +66,8 @@ def log_path(ckpt: Path) -> Path:
 
 
 def _atomic_save(obj: Any, path: Path) -> None:
-    tmp = path.with_name(f".tmp-{uuid.uuid4().hex}-{path.name}")
-    try:
+    with atomic_target(path) as tmp:
         torch.save(obj, tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def batch_tensors(data: GraspNetData, df, idx: np.ndarray, codec: PoseCodec, g: torch.Generator,
@@ -235,10 +231,7 @@ def train(data_dir: str | os.PathLike[str], hand_name: str, out: str | os.PathLi
         save_checkpoint(out, ema, codec, info)
         _atomic_save({"identity": identity, "model": model.state_dict(), "ema": ema.state_dict(),
                       "opt": opt.state_dict(), "sched": sched.state_dict(), "epoch": epoch + 1, "log": log}, sp)
-        lp = log_path(out)
-        tmp = lp.with_name(f".tmp-{uuid.uuid4().hex}-{lp.name}")
-        tmp.write_text("".join(json.dumps(r) + "\n" for r in log))
-        os.replace(tmp, lp)
+        atomic_write_text(log_path(out), "".join(json.dumps(r) + "\n" for r in log))
     if start >= cfg.epochs and not out.is_file():
         raise CheckpointError(f"{sp}: training state past epoch {cfg.epochs} but no {out}")
     return torch.load(out, map_location="cpu", weights_only=False)["info"]

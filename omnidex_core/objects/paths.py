@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
+
+from ..fileio import atomic_write_bytes
 
 __all__ = ["CACHE_ENV", "OBJECTS_ENV", "cache_root", "objects_root", "atomic_write_bytes", "umask_mode"]
 
@@ -31,22 +32,3 @@ def umask_mode(mode: int = 0o666) -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mode & ~mask
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename (never half-written);
-    the file gets the mode a plain ``open()`` would give it (readable by others under the usual umask)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.fchmod(fd, umask_mode(0o666))
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise

@@ -11,9 +11,9 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import uuid
 from pathlib import Path
 
+from ..fileio import atomic_write_text
 from .backend import AgentReply, AgentRequest, ReasoningBackend
 
 __all__ = ["ResponseCache", "request_key"]
@@ -49,7 +49,4 @@ class ResponseCache:
 
     def put(self, key: str, reply: AgentReply) -> None:
         p = self._path(key)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        tmp = p.with_name(f".tmp-{uuid.uuid4().hex}")
-        tmp.write_text(json.dumps({"data": reply.data, "text": reply.text}))
-        os.replace(tmp, p)
+        atomic_write_text(p, json.dumps({"data": reply.data, "text": reply.text}))

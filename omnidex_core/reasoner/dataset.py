@@ -13,7 +13,6 @@ from __future__ import annotations
 import json
 import os
 import time
-import uuid
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -25,6 +24,7 @@ import pyarrow as pa
 from ..dataset.records import GRASPS_TABLE
 from ..dataset.store import DatasetStore
 from ..errors import ReasonerError
+from ..fileio import atomic_write_text
 from .backend import ReasoningBackend, Usage
 from .cache import ResponseCache
 from .inputs import compute_inputs
@@ -71,10 +71,7 @@ class ReasonRun:
 
 
 def _write_run(path: Path, doc: dict[str, Any]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".tmp-{uuid.uuid4().hex}-{path.name}")
-    tmp.write_text(json.dumps(doc, indent=2))
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(doc, indent=2))
 
 
 def reason_dataset(path: str | os.PathLike[str], backend: str | ReasoningBackend = "offline", *,

@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import hashlib
 import io
-import os
-import uuid
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from ..fileio import atomic_write_bytes
 from .kb import cache_dir
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -64,11 +63,8 @@ def grasp_views(hand: "HandModel", asset: "ObjectAsset", qpos: Sequence[float],
     images = render_grasp_views(hand, asset, qpos, n_views=settings.n_views, width=settings.width,
                                 height=settings.height, finger_colours=True)
     out = [to_png(im) for im in images]
-    paths[0].parent.mkdir(parents=True, exist_ok=True)
     for p, data in zip(paths, out):
-        tmp = p.with_name(f".tmp-{uuid.uuid4().hex}")
-        tmp.write_bytes(data)
-        os.replace(tmp, p)
+        atomic_write_bytes(p, data)
     return out
 
 
