@@ -10,11 +10,30 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, Literal, get_args
 
-__all__ = ["run_tasks", "init_worker", "exit_with_parent", "Executor", "EXECUTORS"]
+__all__ = ["run_tasks", "init_worker", "exit_with_parent", "check_ray_address", "Executor", "EXECUTORS"]
 
 #: Where a job's tasks run: ``local`` (in this process, or a spawned process pool) or ``ray`` (Ray tasks).
 Executor = Literal["local", "ray"]
 EXECUTORS: tuple[str, ...] = get_args(Executor)
+
+
+def check_ray_address(address: str | None, timeout_s: float = 5.0) -> str | None:
+    """Why the Ray cluster at ``address`` cannot be reached (``host:port`` or ``ray://host:port``), or None when
+    it answers, or ``address`` is None / ``auto`` / ``local`` (Ray finds or starts the cluster). A job checks this
+    before it writes anything: ``ray.init`` on an unreachable address waits for minutes."""
+    import socket
+
+    if address is None or address in ("auto", "local"):
+        return None
+    hostport = address.split("://", 1)[-1].rstrip("/")
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        return f"expected host:port or ray://host:port, got {address!r}"
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s):
+            return None
+    except OSError as exc:
+        return f"cannot reach {host}:{port} ({exc.strerror or exc})"
 
 
 def exit_with_parent(parent_pid: int | None = None, poll_s: float = 0.5) -> None:

@@ -15,7 +15,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from ..config import SEED_MAX
 from ..errors import OmniDexError, validation_message
-from ..executors import EXECUTORS
+from ..executors import EXECUTORS, check_ray_address
 from ..taxonomy.vocab import OPPOSITIONS
 from ._common import (MAX_WORKERS, UsageError, check_dataset_dir, check_output_dir, check_writable_dir, console,
                       err_console, print_json, state)
@@ -369,6 +369,8 @@ def attach(app: typer.Typer) -> None:
             raise GenerateError(f"--executor {executor!r} is unknown; choose {' or '.join(EXECUTORS)}")
         if executor == "ray" and importlib.util.find_spec("ray") is None:
             raise GenerateError("--executor ray needs Ray, which is not installed: pip install omnidex[ray]")
+        if executor == "ray" and (why := check_ray_address(ray_address)) is not None:
+            raise GenerateError(f"--ray-address {ray_address}: {why}")
         if part_plan not in PART_PLANS:
             raise GenerateError(f"--part-plan {part_plan!r} is unknown; choose from {', '.join(PART_PLANS)}")
         if object_sdf not in SDF_GEOMETRIES:
