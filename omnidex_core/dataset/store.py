@@ -78,6 +78,8 @@ class Manifest(BaseModel):
     stack: dict[str, Any] = Field(default_factory=dict)
     params: dict[str, Any] = Field(default_factory=dict, description="job parameters that define the units")
     versions: dict[str, str] = Field(default_factory=software_versions)
+    usage: dict[str, dict[str, Any]] = Field(default_factory=dict, description="per derived table (e.g. "
+                                             "'reasoning'): the LMM tokens, requests and cost its runs spent")
 
 
 class BadPart(NamedTuple):
@@ -193,6 +195,13 @@ class DatasetStore:
         except ValidationError as exc:
             raise DatasetError(validation_message(exc, f"{path}: invalid manifest")) from None
         return cls(root, manifest)
+
+    def record_usage(self, table: str, usage: Mapping[str, Any]) -> None:
+        """Record in the manifest what the runs that wrote ``table`` spent (tokens, requests, cost; the totals
+        over every run, not one run's). The job parameters are untouched, so resuming is unaffected."""
+        self.table_dir(table)  # the name is checked
+        self.manifest = self.manifest.model_copy(update={"usage": {**self.manifest.usage, table: dict(usage)}})
+        _atomic_write_text(self.root / MANIFEST_NAME, self.manifest.model_dump_json(indent=2))
 
     # -- tables and units ------------------------------------------------------------------------------------
     def table_dir(self, table: str) -> Path:

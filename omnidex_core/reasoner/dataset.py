@@ -5,7 +5,8 @@ Schema (GraspNet reads it): ``grasp_id`` (the grasps table's id), ``backend``, `
 ``feix_id`` (int), ``feix_name``, ``contact_fingers`` / ``contact_links`` (list<string>), ``palm_contact``,
 ``flexion`` (list<float>, one per hand finger in the hand's order), ``affordance`` (one of the 16 classes), ``part``,
 ``human_like``, ``descriptions`` (list<string>, >= 3), ``latency_s``, ``error`` (null when answered).
-The run's settings, and its tokens and cost, are kept in ``<table>/_run.json`` beside the parts.
+The run's settings, and its tokens and cost, are kept in ``<table>/_run.json`` beside the parts; the tokens and
+cost also in the dataset manifest's ``usage`` (``DatasetStore.record_usage``).
 """
 
 from __future__ import annotations
@@ -155,6 +156,7 @@ def reason_dataset(path: str | os.PathLike[str], backend: str | ReasoningBackend
     total_usage = Usage(**{k: usage_total.get(k, 0) for k in ("prompt_tokens", "completion_tokens", "cost_usd",
                                                               "requests", "cached")})
     total_usage.add(run.usage)
+    store.record_usage(table, total_usage.to_json())
     _write_run(run_path, {"settings": settings, "usage": total_usage.to_json(),
                           "last_run": run.to_json() | {"finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}})
     run.elapsed_s = time.perf_counter() - t0

@@ -47,6 +47,7 @@ def test_answers_through_the_server_match_and_usage_is_recorded(tmp_path, server
         off[["feix_id", "coarse", "affordance", "part"]].values.tolist()
     usage = json.loads((ds / REASONING_TABLE / "_run.json").read_text())["usage"]
     assert usage["prompt_tokens"] == 100 * 12 and usage["completion_tokens"] == 20 * 12 and usage["requests"] == 12
+    assert DatasetStore.open(ds).manifest.usage[REASONING_TABLE] == usage  # the manifest records the cost too
     for p in [*tmp_path.rglob("*.json"), *tmp_path.rglob("*.parquet")]:
         assert b"sk-test-secret-42" not in p.read_bytes()  # the key is never stored
     assert run.failed == 0
