@@ -10,7 +10,6 @@ benchmark table.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Optional
 

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import torch
 
-from ..sim import GraspStates, HandPose
+from ..sim import GraspStates
 from ..sim.protocols import FCProtocol
 from .affordance import part_affordance
 from .definitions import DefinitionLabel, GraspState, apply_definitions, type_definitions

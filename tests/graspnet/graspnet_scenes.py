@@ -6,7 +6,6 @@ use them check GraspNet's plumbing (rows, splits, training, resume, the CLI), no
 from __future__ import annotations
 
 import numpy as np
-import torch
 
 from omnidex_core.dataset import DatasetStore
 from omnidex_core.dataset.records import grasp_schema

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from omnidex_core.graspnet.model import Condition, GraspDiffusion, ModelConfig, make_scheduler
+from omnidex_core.graspnet.model import GraspDiffusion, ModelConfig, make_scheduler
 from omnidex_core.graspnet.pose import PoseCodec
 from omnidex_core.plugins import registry
 

@@ -12,7 +12,7 @@ from omnidex_core.cli.main import app
 from omnidex_core.errors import BackendError, ReasonerError, ResponseInvalidError
 from omnidex_core.reasoner import PART_LABEL_AFFORDANCE, AFFORDANCE_CLASSES
 from omnidex_core.reasoner.definitions import GraspState, apply_definitions, type_definitions
-from omnidex_core.reasoner.kb import cache_dir, knowledge_base
+from omnidex_core.reasoner.kb import knowledge_base
 
 LEAP = ("index", "middle", "ring", "thumb")
 

@@ -10,9 +10,8 @@ import pytest
 
 from omnidex_core.dataset import DatasetStore
 from omnidex_core.errors import ReasonerError
-from omnidex_core.reasoner import (AFFORDANCE_CLASSES, REASONING_TABLE, Reasoner, ReasonOptions, compute_inputs,
-                                   make_backend, reason_dataset)
-from omnidex_core.reasoner.bench import bench_inputs, run_bench, score
+from omnidex_core.reasoner import (AFFORDANCE_CLASSES, REASONING_TABLE, Reasoner, ReasonOptions, make_backend, reason_dataset)
+from omnidex_core.reasoner.bench import bench_inputs, run_bench
 
 from .conftest import write_dataset
 
