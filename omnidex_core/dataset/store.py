@@ -360,8 +360,11 @@ class DatasetStore:
                                "and regenerate the corrupt parts")
         return path
 
-    def _read_part(self, path: Path, what: str, fn):
-        self._checked(path)
+    def _read_part(self, path: Path, what: str, fn, *, check: bool = True):
+        """``fn(path)``, a damaged part named in the error; ``check``: its size and sha256 first (False for a part
+        this read has checked already)."""
+        if check:
+            self._checked(path)
         try:
             return fn(path)
         except (pa.ArrowException, OSError) as exc:
@@ -406,7 +409,8 @@ class DatasetStore:
             return pa.table({})
         schema = pa.unify_schemas([self._read_part(f, "schema", pq.read_schema) for f in files],
                                   promote_options="permissive")
-        parts = [self._read_part(f, "rows", lambda p: pq.read_table(p, columns=columns, schema=None)) for f in files]
+        parts = [self._read_part(f, "rows", lambda p: pq.read_table(p, columns=columns, schema=None), check=False)
+                 for f in files]  # checked by the schema pass
         parts = [p.cast(pa.schema([schema.field(n) for n in p.column_names])) for p in parts]
         out = pa.concat_tables(parts, promote_options="permissive")
         return out.replace_schema_metadata(None)
