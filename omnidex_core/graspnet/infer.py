@@ -30,10 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .model import GraspDiffusion
 
 __all__ = ["check_text", "read_ply_points", "object_cloud", "generate", "refine", "realised", "validate",
-           "instructed_fingers", "REFINE_TERMS"]
-
-#: DataGen's energy terms --refine minimises (weights from ``datagen.EnergyWeights``' defaults)
-REFINE_TERMS = ("finger", "pen", "pen_obj", "spen", "joints")
+           "instructed_fingers"]
 
 
 def check_text(text: str | None, where: str = "--text") -> str:
@@ -151,7 +148,8 @@ def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset
             if not k:
                 continue
             idx = rows[k]
-            sub = hand.forward(pos[idx], rot6d_to_matrix(r6[idx]), q[idx], with_surface=False)
+            sub = st if len(idx) == B else hand.forward(pos[idx], rot6d_to_matrix(r6[idx]), q[idx],
+                                                        with_surface=False)  # one group: the batch's state
             total = total + w.touch * finger_touch(sub, hand, obj[idx], k, w.margin).sum()
         opt.zero_grad()
         total.backward()

@@ -82,8 +82,8 @@ def test_resume_after_kill_equals_uninterrupted(tmp_path, tiny_data):
     sta, stb = (torch.load(state_path(p), weights_only=False) for p in (a, b))
     for k in sta["model"]:
         assert torch.equal(sta["model"][k], stb["model"][k])
-    # a different seed trains different weights (the comparison can fail)
+    # a different seed, all else equal, trains different weights
     c = tmp_path / "c.pt"
-    train(tiny_data, "leap", c, TrainConfig(epochs=1, batch=4, eval_batches=1, seed=4), TINY_MODEL)
+    train(tiny_data, "leap", c, cfg.model_copy(update={"seed": cfg.seed + 1}), TINY_MODEL)
     sc = torch.load(c, weights_only=False)["state_dict"]
     assert any(not torch.equal(sc[k], sa["state_dict"][k]) for k in sc if sc[k].is_floating_point())
