@@ -123,17 +123,18 @@ def finger_flexion(hand: "HandModel", q: np.ndarray) -> dict[str, float]:
     return out
 
 
-def thumb_opposition(hand: "HandModel", q: np.ndarray) -> float:
-    """How far the thumb tip stands in front of the palm, in hand lengths (above ``thumb_threshold``: abducted)."""
-    g = hand_geometry(hand)
+def thumb_opposition(hand: "HandModel", q: np.ndarray) -> np.ndarray:
+    """(B,) how far the thumb tip stands in front of the palm at joints ``q`` (B, n_dof), in hand lengths (above
+    ``thumb_threshold``: abducted); one forward kinematics for the batch."""
+    q = np.atleast_2d(np.asarray(q, float))
     if "thumb" not in hand.fingers:
-        return 0.0
-    return float(_opp(hand, _fk(hand, torch.as_tensor(np.asarray(q, float))[None]), g.scale)[0])
+        return np.zeros(len(q))
+    return _opp(hand, _fk(hand, torch.as_tensor(q)), hand_geometry(hand).scale)
 
 
-def apertures(hand: "HandModel", q: np.ndarray) -> float:
-    """The widest thumb-fingertip distance at joints ``q`` (m)."""
-    return float(_aperture(hand, _fk(hand, torch.as_tensor(np.asarray(q, float))[None]))[0])
+def apertures(hand: "HandModel", q: np.ndarray) -> np.ndarray:
+    """(B,) the widest thumb-fingertip distance at joints ``q`` (B, n_dof) (m)."""
+    return _aperture(hand, _fk(hand, torch.as_tensor(np.atleast_2d(np.asarray(q, float)))))
 
 
 def link_role(hand: "HandModel", link: str) -> str:

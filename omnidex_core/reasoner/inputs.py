@@ -161,6 +161,8 @@ def compute_inputs(hand: "HandModel", asset: "ObjectAsset", qpos, grasp_ids: lis
     O = object_info(asset)
     finger_of = {ln: f for f, lns in hand.meta.finger_links.items() for ln in lns}
     out = []
+    joints = qpos[:, 7:].numpy()
+    opps, aps = thumb_opposition(hand, joints), apertures(hand, joints)
     link_np = cm.link.cpu().numpy()
     part_np = cm.part.cpu().numpy()
     for b in range(B):
@@ -183,13 +185,13 @@ def compute_inputs(hand: "HandModel", asset: "ObjectAsset", qpos, grasp_ids: lis
                 roles.setdefault(f, [])
                 if r not in roles[f]:
                     roles[f].append(r)
-        opp = thumb_opposition(hand, q)
+        opp = float(opps[b])
         H = HandInfo(name=hand.meta.name, fingers=list(hand.fingers),
                      links={f: list(v) for f, v in hand.meta.finger_links.items()}, palm_link=hand.meta.palm_link,
                      joints={j: round(float(v), 4) for j, v in zip(hand.joint_names, q)},
                      flexion={f: round(v, 3) for f, v in finger_flexion(hand, q).items()},
                      thumb_opposition=round(opp, 3), thumb_abducted=bool(opp > g.thumb_threshold),
-                     aperture_mm=round(apertures(hand, q) * 1000, 1), max_aperture_mm=round(g.max_aperture * 1000, 1))
+                     aperture_mm=round(float(aps[b]) * 1000, 1), max_aperture_mm=round(g.max_aperture * 1000, 1))
         parts = {asset.part_names[p]: int(counts[b, p]) for p in range(len(asset.parts)) if counts[b, p] > 0}
         C = ContactInfo(link_points=link_points, fingers=fingers, links=links,
                         palm_contact=hand.meta.palm_link in link_points, roles=roles,

@@ -85,9 +85,9 @@ def _grasp_state(hand: "HandModel", q: np.ndarray, links: list[str], part_size: 
         if ln in finger_of:
             roles.setdefault(finger_of[ln], set()).add(link_role(hand, ln))
     return GraspState(palm=hand.meta.palm_link in links, digits=digits, roles=roles,
-                      thumb_abducted=thumb_opposition(hand, q) > g.thumb_threshold,
+                      thumb_abducted=float(thumb_opposition(hand, q)[0]) > g.thumb_threshold,
                       flexion=finger_flexion(hand, q), part_size_mm=list(part_size),
-                      aperture_mm=apertures(hand, q) * 1000)
+                      aperture_mm=float(apertures(hand, q)[0]) * 1000)
 
 
 def state_from_inputs(inputs: GraspInputs) -> GraspState:
