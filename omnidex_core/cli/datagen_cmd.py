@@ -217,9 +217,10 @@ def resolve_types(spec: str, hand_name: str) -> list[int]:
     return out
 
 
-def _job_config(out: Path, **fields):
+def _job_config(out: Path, *, feasibility: bool = True, **fields):
     """The ``GenerateConfig`` of the CLI's values, checked (``datagen.checks.check_job``) before anything is written:
-    an error names the flag; nothing is created."""
+    an error names the flag; nothing is created. ``feasibility``: also load the hand and objects to check that some
+    (object, type) pair can be grasped (once per job: ablate's rows share hand, objects and types)."""
     from ..datagen.checks import check_job
     from ..datagen.settings import GenerateConfig
     from ..objects.paths import CACHE_ENV, cache_root
@@ -233,7 +234,7 @@ def _job_config(out: Path, **fields):
     DatasetStore.check_resume(out, seed=cfg.seed, stack={"hand": cfg.hand, "sim": cfg.sim},
                               params=cfg.model_dump(mode="json"), param_defaults=GenerateConfig.defaults())
     check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
-    check_job(cfg, out)
+    check_job(cfg, out, feasibility=feasibility)
     return cfg
 
 
@@ -492,7 +493,7 @@ def attach(app: typer.Typer) -> None:
             sub = out / method.replace("+", "_")
             check_dataset_dir(sub, "--out")
             cfgs[method] = _job_config(sub, method=method, optim=ours if method == "omnidex" else {"steps": steps},
-                                       **base)
+                                       feasibility=not cfgs, **base)
         rows = {}
         for method, cfg in cfgs.items():
             sub = out / method.replace("+", "_")
