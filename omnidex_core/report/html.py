@@ -146,8 +146,10 @@ def gallery_grasps(grasps, n: int) -> list:
     queues = []
     for t in sorted(by_type):
         recs = by_type[t]
-        held = [r for r in recs if grasps.held(r)]
-        queues.append(held + [r for r in recs if r not in held])
+        held, rest = [], []
+        for r in recs:
+            (held if grasps.held(r) else rest).append(r)
+        queues.append(held + rest)
     out = []
     while len(out) < n and any(queues):
         for q in queues:
