@@ -9,6 +9,7 @@ unchanged); its flexion is 0 at the limit where the finger is straightest and 1 
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -36,7 +37,7 @@ class HandGeometry:
     roles: dict[str, str]  # link -> KB role (proximal / middle / distal)
 
 
-_CACHE: dict[int, HandGeometry] = {}
+_CACHE: "weakref.WeakKeyDictionary[HandModel, HandGeometry]" = weakref.WeakKeyDictionary()  # per hand object
 
 
 def _fk(hand: "HandModel", q: torch.Tensor):
@@ -61,9 +62,8 @@ def _aperture(hand: "HandModel", st) -> np.ndarray:
 
 
 def hand_geometry(hand: "HandModel") -> HandGeometry:
-    key = id(hand)
-    if key in _CACHE:
-        return _CACHE[key]
+    if hand in _CACHE:
+        return _CACHE[hand]
     lo, hi = hand.lower.cpu().double(), hand.upper.cpu().double()
     mid = (lo + hi) / 2
     jf = joint_fingers(hand)
@@ -104,7 +104,7 @@ def hand_geometry(hand: "HandModel") -> HandGeometry:
         for ln in hand.meta.finger_links[f]:  # a link nearer the palm than the roles reach (a thumb's base)
             roles.setdefault(ln, "proximal")
     g = HandGeometry({f: tuple(v) for f, v in flex.items()}, lo.numpy(), hi.numpy(), scale, thr, max_ap, roles)
-    _CACHE[key] = g
+    _CACHE[hand] = g
     return g
 
 

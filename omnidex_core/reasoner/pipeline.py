@@ -176,8 +176,7 @@ class Reasoner:
 
     @staticmethod
     def _fill(row: GraspReasoning, ia, ta, descriptions: list[str], inputs: GraspInputs) -> None:
-        ids = {c for c in (ta.feix_id,)}
-        row.coarse, row.feix_id, row.feix_name = ta.coarse, int(next(iter(ids))), ta.feix_name
+        row.coarse, row.feix_id, row.feix_name = ta.coarse, int(ta.feix_id), ta.feix_name
         row.contact_fingers = [f for f in inputs.hand.fingers if f in set(ia.contact_fingers)]
         row.contact_links = list(dict.fromkeys(ia.contact_links))
         row.palm_contact = bool(ia.palm_contact)
