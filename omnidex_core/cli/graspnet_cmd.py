@@ -173,5 +173,3 @@ def attach(app: typer.Typer) -> None:
             console.print(markdown_table(res), markup=False, highlight=False)
         else:
             console.print(format_table(res))
-            if not res["acc_gt_available"]:
-                console.print("ACC_GT: the Reasoner's classifier is not installed")

@@ -77,21 +77,12 @@ def _diversity(codec: PoseCodec, g: DecodedGrasps) -> float | None:
     return float(d.sum() / (len(x) * (len(x) - 1)))
 
 
-def _classifier():
-    """The Reasoner's type classifier (``omnidex_core.reasoner.classify_state``), None when not installed."""
-    try:
-        from ..reasoner import classify_state
-    except ImportError:
-        return None
-    return classify_state
-
-
 def _trials(hand, asset, states: DecodedGrasps, row, sem, verdicts, classify) -> list[dict[str, Any]]:
     out = []
     want_f = set(row["contact_fingers"])
     for i in range(len(states.grasp)):
         gt = None
-        if classify is not None and row["feix_id"] >= 0:
+        if row["feix_id"] >= 0:
             gt = bool(classify(hand, asset, states.grasp[i].tolist()).feix_id == row["feix_id"])
         pen = sem[i]["penetration_m"]
         out.append({"object": row["object"], "grasp_id": row["grasp_id"], "success": bool(verdicts[i]["success"]),
@@ -152,7 +143,8 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     rng = np.random.default_rng(seed)
     pick = rng.permutation(len(test))[:rows] if rows and rows < len(test) else np.arange(len(test))
     test = test.iloc[np.sort(pick)].reset_index(drop=True)
-    classify = _classifier()
+    from ..reasoner import classify_state as classify  # ACC_GT: the Reasoner's type classifier
+
     train_df = data.split("train")
     trials: dict[str, list] = {m: [] for m in methods}
     diversity: dict[str, list] = {m: [] for m in methods if m != "datagen"}
@@ -201,7 +193,7 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
         trials["datagen"] = _datagen_trials(stores, objects, hand, assets, classify, sim)
     out = {"schema": 1, "checkpoint": str(ckpt), "hand": hand.name, "data": str(data_dir), "objects": objects,
            "rows": len(test), "n": n, "refine_steps": refine_steps, "sim": sim, "sampler_steps": steps,
-           "guidance": guidance, "acc_gt_available": classify is not None, "methods": {}}
+           "guidance": guidance, "methods": {}}
     for m in methods:
         s = summarise(trials[m])
         if m in diversity:
@@ -226,7 +218,7 @@ def _datagen_trials(stores, objects, hand, assets, classify, sim: str) -> list[d
         for r in g.to_dict("records"):
             want = list(r["intended_fingers"])
             gt = None
-            if classify is not None and r.get("feix_id") is not None:
+            if r.get("feix_id") is not None:
                 gt = bool(classify(hand, assets[r["object"]], list(r["grasp_qpos"])).feix_id == int(r["feix_id"]))
             pen = r.get("max_penetration_m")
             out.append({"object": r["object"], "grasp_id": r["grasp_id"], "success": bool(ok[r["grasp_id"]]),
