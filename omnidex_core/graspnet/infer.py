@@ -117,8 +117,7 @@ def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset
     from ..datagen import EnergyWeights
     from ..datagen.energies import (finger_touch, joint_limits, penetration_hand_into_object,
                                     penetration_object_into_hand, self_penetration)
-    from ..datagen.states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
-    from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
+    from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matrix, rotmat_to_quat_wxyz
 
     if steps <= 0:
         return grasps

@@ -26,8 +26,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import torch
 
-from ..datagen.states import quat_wxyz_to_rotmat, rotmat_to_quat_wxyz
-from ..hands.rotation import matrix_to_rot6d, rot6d_to_matrix
+from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matrix, rotmat_to_quat_wxyz
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
