@@ -19,6 +19,12 @@ so a truncated or overwritten part is found: readers raise a ``DatasetError`` na
 job regenerates them. Tables named ``<base>.<qualifier>`` (``validation.mujoco.fc``) are derived from the unit's
 rows in the base tables: a corrupt part of a base table (``grasps``) sets aside the unit's parts in every table,
 one of a derived table only itself.
+
+A process hashes each part at most once while it is unchanged: the sha256 of a part is remembered by its path,
+inode, size, mtime and ctime (``_part_sha256``), so the checks of one command (``omnidex validate`` checks the whole
+dataset, reads each unit and summarises the tables) do not hash a part again. Any write changes the part's mtime
+and ctime; a part modified less than ``_RACY_NS`` before it was hashed is not remembered (a rewrite within the same
+timestamp tick could keep them), so it is hashed again on its next check.
 """
 
 from __future__ import annotations
@@ -31,6 +37,8 @@ import json
 import os
 import platform
 import re
+import threading
+import time
 import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -99,6 +107,33 @@ def _file_sum(path: Path) -> tuple[int, str]:
             h.update(block)
             size += len(block)
     return size, h.hexdigest()
+
+
+#: A part whose mtime is less than this before the moment it was hashed is not remembered (hashed again next time):
+#: file systems stamp times in ticks (a kernel's clock tick; 1-2 s on FAT, HFS+, ext3), and a same-size rewrite in
+#: the tick it was hashed in could keep its mtime and ctime.
+_RACY_NS = 2_000_000_000
+_SHA_MEMO_MAX = 200_000
+_sha_memo: dict[tuple[str, int, int, int, int, int], str] = {}
+_sha_memo_lock = threading.Lock()
+
+
+def _part_sha256(path: Path, st: os.stat_result) -> str:
+    """The sha256 of the part ``path`` whose ``os.stat`` is ``st``: hashed once per process while the file keeps
+    its inode, size, mtime and ctime (``_RACY_NS``)."""
+    key = (str(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    with _sha_memo_lock:
+        hit = _sha_memo.get(key)
+    if hit is not None:
+        return hit
+    started = time.time_ns()
+    size, digest = _file_sum(path)
+    if size == st.st_size and st.st_mtime_ns < started - _RACY_NS:
+        with _sha_memo_lock:
+            if len(_sha_memo) >= _SHA_MEMO_MAX:
+                _sha_memo.clear()
+            _sha_memo[key] = digest
+    return digest
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -296,13 +331,14 @@ class DatasetStore:
         size only); a part with no recorded sum is read through (pyarrow must parse it)."""
         want = self.recorded_sum(path)
         try:
-            size = path.stat().st_size
+            st = path.stat()
         except OSError as exc:
             return f"cannot be read ({exc.strerror})"
+        size = st.st_size
         if want is not None:
             if size != want["size"]:
                 return f"{size} bytes, {want['size']} were written (truncated or overwritten)"
-            if full and _file_sum(path)[1] != want["sha256"]:
+            if full and _part_sha256(path, st) != want["sha256"]:
                 return "its sha256 differs from the one recorded when it was written (overwritten or damaged)"
             return None
         try:

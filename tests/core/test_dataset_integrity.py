@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from pathlib import Path
 from urllib.parse import unquote
 
@@ -60,6 +61,74 @@ def test_an_overwritten_part_of_the_same_size_is_found_by_its_hash(tmp_path):
     assert (bad.table, bad.key, bad.path) == ("grasps", "b", part) and "sha256" in bad.reason
     with pytest.raises(DatasetError, match=rf"{part}: corrupt part: its sha256 differs"):
         store.read("grasps")  # readers compare the hash too: a flipped value is not read as data
+
+
+def _age(store: DatasetStore, seconds: float = 3600.0) -> None:
+    """Give every part an mtime ``seconds`` ago (a dataset written earlier)."""
+    ns = time.time_ns() - int(seconds * 1e9)
+    for t in store.tables():
+        for p in store.part_files(t):
+            os.utime(p, ns=(ns, ns))
+
+
+def _count_hashes(monkeypatch) -> list[str]:
+    import omnidex_core.dataset.store as store_module
+
+    calls: list[str] = []
+    real = store_module._file_sum
+    monkeypatch.setattr(store_module, "_file_sum", lambda path: (calls.append(Path(path).name), real(path))[1])
+    return calls
+
+
+def test_one_process_hashes_each_unchanged_part_once(tmp_path, monkeypatch):
+    store = _store(tmp_path)
+    _age(store)
+    calls = _count_hashes(monkeypatch)
+    assert store.check() == []  # what omnidex validate does: check it all, read each unit, read every table
+    for key in ("a", "b"):
+        store.read_unit("grasps", key)
+    again = DatasetStore.open(store.root)  # another reader in the same process
+    assert again.read("grasps").num_rows == 2 and again.read("validation.sim.fc").num_rows == 2
+    assert again.row_count("grasps") == 2 and again.check() == []
+    assert sorted(calls) == ["a.parquet", "a.parquet", "b.parquet", "b.parquet"]  # 4 parts, each hashed once
+
+
+def test_a_part_rewritten_after_it_was_hashed_is_found(tmp_path, monkeypatch):
+    store = _store(tmp_path)
+    _age(store)
+    assert store.check() == []
+    part = store.unit_path("grasps", "b")
+    old = part.stat()
+    data = bytearray(part.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    part.write_bytes(bytes(data))  # same size, new mtime
+    (bad,) = store.check()
+    assert bad.path == part and "sha256" in bad.reason
+    with pytest.raises(DatasetError, match=rf"{part}: corrupt part: its sha256 differs"):
+        DatasetStore.open(store.root).read("grasps")
+    # the same rewrite with the old mtime put back (cp -p, rsync -t): its ctime still differs
+    other = store.unit_path("grasps", "a")
+    before = other.stat()
+    time.sleep(0.05)  # past the ctime tick of the _age() above (a kernel's clock tick is at most 10 ms)
+    data = bytearray(other.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    other.write_bytes(bytes(data))
+    os.utime(other, ns=(before.st_atime_ns, before.st_mtime_ns))
+    assert other.stat().st_mtime_ns == before.st_mtime_ns and other.stat().st_size == old.st_size
+    assert {b.path for b in store.check()} == {part, other}
+
+
+def test_a_fresh_part_rewritten_in_the_same_moment_is_found(tmp_path):
+    store = _store(tmp_path)  # just written: its mtime may not change on a rewrite within the same tick
+    assert store.check() == []
+    part = store.unit_path("grasps", "a")
+    st = part.stat()
+    data = bytearray(part.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    part.write_bytes(bytes(data))
+    os.utime(part, ns=(st.st_atime_ns, st.st_mtime_ns))
+    (bad,) = store.check()
+    assert bad.path == part and "sha256" in bad.reason
 
 
 def test_a_part_without_a_recorded_sum_is_read_through(tmp_path):
