@@ -5,7 +5,7 @@ benchmark table.
                        [--no-fingers] [--no-contact] [--no-affordance] [--cot/--no-cot] [--rag/--no-rag]
                        [--workers K] [--limit N] [--table NAME] [--json]
     omnidex reason show DIR --grasp ID [--out DIR]
-    omnidex reason bench [--backend NAME] [--ablate] [--json]
+    omnidex reason bench [--backend NAME] [--ablate] [--split dev|test|all] [--json]
 """
 
 from __future__ import annotations
@@ -179,20 +179,26 @@ def bench(backend: str = typer.Option("offline", "--backend"),
           api_base: Optional[str] = typer.Option(None, "--api-base"),
           ablate: bool = typer.Option(False, "--ablate", help="The paper's ablation rows too."),
           set_: Optional[Path] = typer.Option(None, "--set", help="Labelled set (default: the packaged one)."),
+          split: str = typer.Option("all", "--split", help="Half of the set, split by object: dev (tune on it), "
+                                    "test (report it) or all; each row also carries both halves' figures."),
           json_: bool = typer.Option(False, "--json")):
-    """The paper's reasoner table on the labelled set (95 % Wilson intervals)."""
-    from ..reasoner.bench import format_bench, human_agreement, load_bench, run_bench
+    """The paper's reasoner table on the labelled set (95 % Wilson intervals), with its dev and test halves."""
+    from ..reasoner.bench import format_bench, format_splits, human_agreement, load_bench, run_bench, select_split
 
     rows = load_bench(set_)
-    result = run_bench(backend, ablate=ablate, rows=rows, model=model, api_base=api_base)
-    agree = human_agreement(rows)
+    scored = select_split(rows, split)  # a bad --split is one line before any work
+    result = run_bench(backend, ablate=ablate, rows=rows, model=model, api_base=api_base, split=split)
+    agree = human_agreement(scored)
     if json_:
-        print_json({"schema": 1, "grasps": len(rows), "rows": [r.model_dump(mode="json") for r in result],
-                    "definitions_vs_person": agree})
+        print_json({"schema": 1, "split": split, "grasps": len(scored),
+                    "rows": [r.model_dump(mode="json") for r in result], "definitions_vs_person": agree})
         return
     from rich.console import Console
 
-    (console if console.is_terminal else Console(width=140)).print(format_bench(result))
+    (console if console.is_terminal else Console(width=140)).print(format_bench(result, split))
+    for r in result:
+        if len(r.by_split) > 1:
+            console.print(format_splits(r), highlight=False)
     if agree.get("n"):
         console.print(f"definitions vs a person's labels from renders ({agree['n']} grasps): coarse "
                       f"{agree['coarse']['value']:.2f}, fine {agree['fine_first']['value']:.2f} (first choice) / "

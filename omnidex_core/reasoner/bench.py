@@ -8,10 +8,16 @@ F1 (mean over grasps) and ACC_func (the affordance class), each accuracy with it
 milliseconds per grasp (inputs excluded; rendering excluded) and failed grasps. A failed grasp counts as wrong.
 The set's labels come from the definitions applied to the simulator's realised state (``labeller``); rows with a
 person's labels from renders (``human``) are also compared with the definitions (:func:`human_agreement`).
+
+The set is split by object into a fixed ``dev`` half (tune while looking at it) and a ``test`` half (report it,
+never tune on it): an object is in ``dev`` when the first byte of the SHA-256 of its name is even
+(:func:`split_of`). Every row of the table carries the figures of both halves (``by_split``); ``split=`` scores
+one half only.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import time
@@ -30,10 +36,28 @@ from .inputs import GraspInputs, compute_inputs
 from .kb import clear_query_cache
 from .pipeline import Reasoner, ReasonOptions
 
-__all__ = ["BENCH_FILE", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow", "run_bench", "format_bench", "wilson",
-           "human_agreement"]
+__all__ = ["BENCH_FILE", "SPLITS", "split_of", "select_split", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow",
+           "run_bench", "format_bench", "wilson", "human_agreement"]
 
 BENCH_FILE = "bench_labels.jsonl"
+
+#: The halves of the labelled set, split by object (see the module doc); ``all`` is both.
+SPLITS: tuple[str, ...] = ("dev", "test")
+
+
+def split_of(object_name: str) -> str:
+    """``dev`` or ``test``: the half of the labelled set an object's grasps are in (even first byte of the SHA-256
+    of its name: dev). Fixed by the name alone, so adding objects never moves another one."""
+    return "dev" if hashlib.sha256(object_name.encode()).digest()[0] % 2 == 0 else "test"
+
+
+def select_split(rows: list[dict[str, Any]], split: str) -> list[dict[str, Any]]:
+    """The rows of one half (``dev`` / ``test``), or all of them (``all``)."""
+    if split == "all":
+        return list(rows)
+    if split not in SPLITS:
+        raise ReasonerError(f"--split {split!r}: must be one of all, {', '.join(SPLITS)}")
+    return [r for r in rows if split_of(r["object"]) == split]
 
 #: The paper's rows: name -> options. The paper removes an input from the plain multi-agent chain; here each
 #: removal is taken from the full chain (CoT + RAG), where every input has something to feed (without retrieval
@@ -115,19 +139,23 @@ class Metric(BaseModel):
     n: int
 
 
-class BenchRow(BaseModel):
-    name: str
-    backend: str
-    model: str
-    options: dict[str, Any]
+class Scores(BaseModel):
     acc_coarse: Metric
     acc_fine: Metric
     acc_human: Metric
     acc_contact: Metric
     link_f1: float
     acc_func: Metric
+
+
+class BenchRow(Scores):
+    name: str
+    backend: str
+    model: str
+    options: dict[str, Any]
     ms_per_grasp: float
     failed: int
+    by_split: dict[str, Scores] = {}  # the same figures on each half of the rows scored (dev / test)
 
 
 def _metric(flags: list[bool]) -> Metric:
@@ -157,12 +185,30 @@ def score(rows: list[dict[str, Any]], preds) -> dict[str, Any]:
                 link_f1=float(np.mean(f1)) if f1 else 0.0, acc_func=_metric(fn))
 
 
+def score_by_split(rows: list[dict[str, Any]], preds) -> dict[str, Scores]:
+    """:func:`score` on each half (dev / test) present among ``rows``."""
+    out = {}
+    for split in SPLITS:
+        idx = [i for i, r in enumerate(rows) if split_of(r["object"]) == split]
+        if idx:
+            out[split] = Scores(**score([rows[i] for i in idx], [preds[i] for i in idx]))
+    return out
+
+
 def run_bench(backend: str | ReasoningBackend = "offline", *, ablate: bool = False, rows=None, inputs=None,
               model: str | None = None, api_base: str | None = None, cache: ResponseCache | None = None,
-              views=None, names: list[str] | None = None) -> list[BenchRow]:
+              views=None, names: list[str] | None = None, split: str = "all") -> list[BenchRow]:
+    """The table's rows (``ablate``: all of :data:`ABLATIONS`, else the default chain; ``names``: those rows) on
+    ``rows`` (default: the packaged set), restricted to one half with ``split`` (``dev`` / ``test``)."""
     from .dataset import make_backend
 
     rows = rows if rows is not None else load_bench()
+    if split != "all":
+        keep = {id(r) for r in select_split(rows, split)}
+        idx = [i for i, r in enumerate(rows) if id(r) in keep]
+        if not idx:
+            raise ReasonerError(f"--split {split}: no grasps of the labelled set are in that half")
+        rows, inputs = [rows[i] for i in idx], (None if inputs is None else [inputs[i] for i in idx])
     be = backend if isinstance(backend, ReasoningBackend) else make_backend(backend, model=model, api_base=api_base)
     inputs = inputs if inputs is not None else bench_inputs(rows)
     todo = names or (list(ABLATIONS) if ablate else [DEFAULT_ROW])
@@ -176,14 +222,16 @@ def run_bench(backend: str | ReasoningBackend = "offline", *, ablate: bool = Fal
         preds = [reasoner.reason(x) for x in inputs]
         ms = (time.perf_counter() - t0) * 1000 / len(inputs)
         out.append(BenchRow(name=name, backend=be.name, model=be.model, options=opts.model_dump(), ms_per_grasp=ms,
-                            failed=sum(p.error is not None for p in preds), **score(rows, preds)))
+                            failed=sum(p.error is not None for p in preds), by_split=score_by_split(rows, preds),
+                            **score(rows, preds)))
     return out
 
 
-def format_bench(rows: list[BenchRow], n: int | None = None):
+def format_bench(rows: list[BenchRow], split: str = "all"):
     from rich.table import Table
 
-    t = Table(title=f"OmniDexReasoner on the labelled set ({rows[0].acc_fine.n if rows else 0} grasps)")
+    which = "the labelled set" if split == "all" else f"the labelled set's {split} half"
+    t = Table(title=f"OmniDexReasoner on {which} ({rows[0].acc_fine.n if rows else 0} grasps)")
     for col in ("row", "coarse", "fine", "human", "contact", "link F1", "func", "ms/grasp", "failed"):
         t.add_column(col, justify="left" if col == "row" else "right")
 
@@ -194,6 +242,13 @@ def format_bench(rows: list[BenchRow], n: int | None = None):
         t.add_row(r.name, m(r.acc_coarse), m(r.acc_fine), m(r.acc_human), m(r.acc_contact), f"{r.link_f1:.2f}",
                   m(r.acc_func), f"{r.ms_per_grasp:.1f}", str(r.failed))
     return t
+
+
+def format_splits(row: BenchRow) -> str:
+    """One line per half of a row's figures (coarse / fine / human / contact / link F1 / func)."""
+    return "\n".join(f"{row.name.strip()}, {split} ({s.acc_fine.n} grasps): coarse {s.acc_coarse.value:.3f}, fine "
+                     f"{s.acc_fine.value:.3f}, human {s.acc_human.value:.3f}, contact {s.acc_contact.value:.3f}, link F1 "
+                     f"{s.link_f1:.3f}, func {s.acc_func.value:.3f}" for split, s in row.by_split.items())
 
 
 def human_agreement(rows: list[dict[str, Any]]) -> dict[str, Any]:

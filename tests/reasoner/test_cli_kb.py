@@ -88,6 +88,7 @@ def test_cli_reason_writes_and_reports(small_dataset):
     (["reason", "{ds}", "--backend", "nope"], "unknown reasoning backend 'nope'"),
     (["reason", "show", "{ds}", "--grasp", "no/such"], "--grasp"),
     (["reason", "bench", "--set", "{missing}"], "--set"),
+    (["reason", "bench", "--split", "train"], "--split"),
 ])
 def test_cli_bad_input_is_one_line_and_exit_2(small_dataset, tmp_path, args, needle):
     args = [a.format(ds=small_dataset, missing=tmp_path / "missing") for a in args]
@@ -112,3 +113,38 @@ def test_classify_state_and_label_grasp_for_graspnet(bench_rows):
     real = label_grasp(hand, asset, GraspStates(pose, pose, pose))
     assert set(real.contact_fingers) & set(r["contact_fingers"])  # closing from the realised state holds it again
     assert real.label.coarse in ("power", "intermediate", "precision") and len(real.qpos) == 7 + hand.n_dof
+
+
+def test_bench_split_is_by_object_fixed_and_covers_both_hands_and_classes():
+    from omnidex_core.reasoner.bench import SPLITS, load_bench, select_split, split_of
+
+    rows = load_bench()
+    halves = {s: select_split(rows, s) for s in SPLITS}
+    assert sum(len(h) for h in halves.values()) == len(rows) == len(select_split(rows, "all"))
+    objects = {s: {r["object"] for r in h} for s, h in halves.items()}
+    assert not objects["dev"] & objects["test"]  # no object's grasps on both sides
+    for h in halves.values():
+        assert {r["hand"] for r in h} == {"leap", "dlr_hit2"}
+        assert {r["coarse"] for r in h} == {"power", "intermediate", "precision"}
+    # fixed by the name alone (SHA-256), not by the set's content or order
+    assert split_of("mug_000") == split_of("mug_000") and {split_of(o) for o in ("bottle_000", "box_000")} == \
+        {"test", "dev"}
+
+
+def test_cli_bench_reports_the_split_and_both_halves(tmp_path):
+    from omnidex_core.reasoner.bench import load_bench, split_of
+
+    rows = load_bench()
+    pick = [r for r in rows if r["object"] == "box_000"][:3] + [r for r in rows if r["object"] == "bottle_000"][:3]
+    sub = tmp_path / "set.jsonl"
+    sub.write_text("".join(json.dumps(r) + "\n" for r in pick))
+    res = runner.invoke(app, ["reason", "bench", "--set", str(sub), "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    row = doc["rows"][0]
+    assert doc["split"] == "all" and doc["grasps"] == 6 and set(row["by_split"]) == {"dev", "test"}
+    assert {k: v["acc_fine"]["n"] for k, v in row["by_split"].items()} == {"dev": 3, "test": 3}
+    res = runner.invoke(app, ["reason", "bench", "--set", str(sub), "--split", split_of("box_000"), "--json"])
+    doc = json.loads(res.stdout)
+    assert doc["grasps"] == 3 and doc["rows"][0]["acc_fine"]["n"] == 3 and list(doc["rows"][0]["by_split"]) == \
+        [split_of("box_000")]
