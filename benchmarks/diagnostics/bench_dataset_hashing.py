@@ -1,8 +1,9 @@
 """How often one command hashes a dataset's parts, and how long it takes: runs ``omnidex ARGS...`` (default
 ``validate DATASET``) in a fresh process per repeat, counting the sha256 passes over part files
-(``omnidex_core.dataset.store._file_sum``). Prints the parts, the hashes (and hashes per part) and the command's
-wall time (in process, after imports; median of the repeats). The dataset should be complete (an already validated
-dataset: ``validate`` then only checks and summarises it, and writes nothing).
+(``omnidex_core.dataset.store._file_sum``). Prints the parts it checked, the hashes of them (and per part; the
+writer's hash of a part it writes is counted apart) and the command's wall time (in process, after imports; median
+of the repeats). On an already validated dataset ``validate`` only checks and summarises it and writes nothing, so
+repeats are alike; a command that writes (``validate COPY --protocol gravity6`` on a copy) takes ``--repeat 1``.
 
     python benchmarks/diagnostics/bench_dataset_hashing.py DATASET [--repeat 5] [-- dataset check DATASET --dry-run]
 """
@@ -33,8 +34,9 @@ try:
 except SystemExit:
     pass
 seconds = time.perf_counter() - t0
-print(json.dumps({"hashes": len(calls), "distinct": len(set(calls)), "seconds": seconds,
-                  "module": store.__file__}))
+checks = [c for c in calls if not c.rsplit("/", 1)[-1].startswith(".tmp-")]  # not the writer's own hash
+print(json.dumps({"hashes": len(checks), "distinct": len(set(checks)), "written": len(calls) - len(checks),
+                  "seconds": seconds, "module": store.__file__}))
 """
 
 
@@ -46,18 +48,17 @@ def main() -> None:
     split = argv.index("--") if "--" in argv else len(argv)
     args = ap.parse_args(argv[:split])
     command = argv[split + 1:] or ["validate", str(args.dataset)]  # after --: the omnidex arguments
-    parts = sum(1 for p in args.dataset.glob("*/*.parquet") if not p.name.startswith((".", "_"))
-                and p.parent.name != "objects")
     runs = []
     for _ in range(args.repeat):
         out = subprocess.run([sys.executable, "-c", _CHILD, *command], capture_output=True, text=True)
         if out.returncode != 0:
             sys.exit(f"the command failed ({out.returncode}): {out.stderr.strip()[-2000:]}")
         runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
-    hashes = {r["hashes"] for r in runs}
+    hashes = sorted({r["hashes"] for r in runs})
+    parts = runs[0]["distinct"]
     print(f"omnidex {' '.join(command)}  (store: {runs[0]['module']})")
-    print(f"parts {parts}  hashes {sorted(hashes)}  ({max(hashes) / max(parts, 1):.2f} per part, "
-          f"{runs[0]['distinct']} distinct parts hashed)")
+    print(f"parts checked {parts}, hashes of parts {hashes} ({max(hashes) / max(parts, 1):.2f} per part; "
+          f"{runs[0]['written']} more by the writer for the parts it wrote)")
     secs = [r["seconds"] for r in runs]
     print(f"wall {statistics.median(secs):.3f} s median of {len(secs)} (min {min(secs):.3f}, max {max(secs):.3f})")
 

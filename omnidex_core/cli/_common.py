@@ -62,6 +62,18 @@ class State:
         self.config()
         return self._config_file
 
+    def job_table(self, command: str, *, check_plugins: bool = True) -> tuple[dict[str, Any], str]:
+        """The config's table of a job command (``generate``, ``validate``, ``ablate``) and where it came from (the
+        file, or ``--set``). ``check_plugins=False``: read without the plugin registry, whose names are then not
+        checked (a command's ``--help``, which shows the table's values as its defaults, loads no plugin)."""
+        if check_plugins or self._config is not None:
+            cfg, file = self.config(), self.config_file
+        else:
+            from ..config import load_config
+
+            cfg, file = load_config(self.config_path, self.overrides)
+        return cfg.job_table(command), str(file or "--set")
+
 
 def state(ctx: typer.Context) -> State:
     root = ctx.find_root()

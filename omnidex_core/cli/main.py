@@ -10,7 +10,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Optional
 
+import click
 import typer
+import typer.main
 
 from .. import __version__
 from ._common import ErrorReportingGroup, State
@@ -47,9 +49,35 @@ def _hide_flag_types() -> None:
 _hide_flag_types()
 
 
+class RootGroup(ErrorReportingGroup):
+    """The ``omnidex`` group. Plugins' commands (``register_commands``) are added when a command name is not a core
+    one or the list of commands is shown (``omnidex --help``), so a core command, and its ``--help``, loads no
+    plugin; the arguments after the command name are kept for the root callback (``ctx.meta[SUB_ARGS]``)."""
+
+    def resolve_command(self, ctx, args):
+        name, cmd, rest = super().resolve_command(ctx, args)
+        ctx.meta[SUB_ARGS] = list(rest)
+        return name, cmd, rest
+
+    def get_command(self, ctx, cmd_name):
+        cmd = super().get_command(ctx, cmd_name)
+        if cmd is None:
+            load_plugin_commands(self)
+            cmd = super().get_command(ctx, cmd_name)
+        return cmd
+
+    def list_commands(self, ctx):
+        load_plugin_commands(self)
+        return super().list_commands(ctx)
+
+
+#: ``ctx.meta`` key of the root context: the arguments given after the command's name.
+SUB_ARGS = "omnidex.sub_args"
+
+
 app = typer.Typer(
     name="omnidex",
-    cls=ErrorReportingGroup,
+    cls=RootGroup,
     help="OmniDex: semantic dexterous grasp synthesis (taxonomy-, contact- and affordance-aware).",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -75,10 +103,10 @@ def root(
 ) -> None:
     ctx.obj = State(config_path=config, overrides=list(set_))
     if ctx.invoked_subcommand in JOB_COMMANDS:  # the config file's [generate] / [validate] / [ablate] table
-        st = ctx.obj
-        ctx.default_map = {ctx.invoked_subcommand: job_default_map(
-            ctx, st.config().job_table(ctx.invoked_subcommand), ctx.invoked_subcommand,
-            str(st.config_file or "--set"))}
+        # its values are the command's defaults, which its --help shows too; help loads no plugin
+        asks_help = any(a in ctx.help_option_names for a in ctx.meta.get(SUB_ARGS, ()))
+        table, source = ctx.obj.job_table(ctx.invoked_subcommand, check_plugins=not asks_help)
+        ctx.default_map = {ctx.invoked_subcommand: job_default_map(ctx, table, ctx.invoked_subcommand, source)}
 
 
 plugins_cmd.attach(app)
@@ -96,25 +124,29 @@ graspnet_cmd.attach(app)
 grasp_cmd.attach(app)
 reason_cmd.attach(app)
 
-_plugin_commands_added = False
+_plugin_commands: dict[str, click.Command] | None = None
 
 
-def _add_plugin_commands() -> None:
-    """Let plugins add commands (``register_commands`` hook); a failing plugin is reported, not fatal."""
-    global _plugin_commands_added
-    if _plugin_commands_added:
-        return
-    _plugin_commands_added = True
-    from ..plugins import LoadFailure, registry
+def load_plugin_commands(group: click.Group) -> None:
+    """Let plugins add commands (``register_commands`` hook, run once per process on ``app``) and put them on
+    ``group``, a root group built from ``app``; a failing plugin is reported (``omnidex plugins``), not fatal."""
+    global _plugin_commands
+    if _plugin_commands is None:
+        from ..plugins import LoadFailure, registry
 
-    reg = registry()
-    for impl in reg.pm.hook.register_commands.get_hookimpls():
-        try:
-            impl.function(**{arg: app for arg in impl.argnames})
-        except Exception as exc:
-            reg.failures.append(LoadFailure(impl.plugin_name, None, f"register_commands raised {exc!r}"))
+        core = set(group.commands)
+        reg = registry()
+        for impl in reg.pm.hook.register_commands.get_hookimpls():
+            try:
+                impl.function(**{arg: app for arg in impl.argnames})
+            except Exception as exc:
+                reg.failures.append(LoadFailure(impl.plugin_name, None, f"register_commands raised {exc!r}"))
+        _plugin_commands = {name: cmd for name, cmd in typer.main.get_group(app).commands.items()
+                            if name not in core}
+    for name, cmd in _plugin_commands.items():
+        if name not in group.commands:
+            group.add_command(cmd, name)
 
 
 def main() -> None:
-    _add_plugin_commands()
     app()

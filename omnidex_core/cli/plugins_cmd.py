@@ -13,7 +13,10 @@ def attach(app: typer.Typer) -> None:
     @app.command("plugins")
     def plugins(ctx: typer.Context, json_: bool = typer.Option(False, "--json", help="Machine-readable output.")):
         """List plugins of every kind (hands, sims, llms, encoders, objects)."""
+        from .main import load_plugin_commands
+
         reg = state(ctx).registry
+        load_plugin_commands(ctx.find_root().command)  # a plugin whose register_commands fails is listed
         if json_:
             print_json(reg.to_json())
             return
