@@ -20,7 +20,7 @@ from typer.core import TyperGroup
 from ..errors import OmniDexError, validation_message
 
 __all__ = ["State", "state", "print_json", "console", "err_console", "ErrorReportingGroup", "UsageError",
-           "one_line", "check_output_dir", "check_output_file", "check_writable_dir", "finite",
+           "one_line", "check_output_dir", "check_output_file", "finite",
            "check_dataset_writable", "check_dataset_dir", "MAX_WORKERS", "check_intact"]
 
 
@@ -169,9 +169,10 @@ def _nearest_existing(path: Path) -> Path:
     return p
 
 
-def check_writable_dir(path: Path, what: str) -> None:
-    """``path`` is (or can be created as) a folder this process can write into; else a ``UsageError`` naming
-    ``what`` (a flag, an argument, an environment variable)."""
+def check_output_dir(path: Path, what: str) -> None:
+    """``path`` is (or can be created as) a folder this process can write into: an output folder (an existing one,
+    resumed or added to, or a new one), the cache; else a ``UsageError`` naming ``what`` (a flag, an argument, an
+    environment variable)."""
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise UsageError(f"{what} {path}: exists and is not a directory")
@@ -183,17 +184,12 @@ def check_writable_dir(path: Path, what: str) -> None:
                          f"{base} is not writable")
 
 
-def check_output_dir(path: Path, flag: str) -> None:
-    """An output folder: an existing folder (resumed or added to) or a new one, somewhere writable."""
-    check_writable_dir(path, flag)
-
-
 def check_dataset_dir(path: Path, flag: str) -> None:
     """A dataset a job creates or resumes: a new or empty folder, or a dataset (never files of something else,
     e.g. ``--out ''``, which is the current folder)."""
     from ..dataset.store import MANIFEST_NAME
 
-    check_writable_dir(path, flag)
+    check_output_dir(path, flag)
     path = Path(path)
     if path.is_dir() and not (path / MANIFEST_NAME).exists() and any(path.iterdir()):
         raise UsageError(f"{flag} {str(path)!r}: the folder is not empty and is not an OmniDex dataset (no "

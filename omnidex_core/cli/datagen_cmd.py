@@ -17,7 +17,7 @@ from ..config import SEED_MAX
 from ..errors import OmniDexError, validation_message
 from ..executors import EXECUTORS, check_ray_address
 from ..taxonomy.vocab import OPPOSITIONS
-from ._common import (MAX_WORKERS, UsageError, check_dataset_dir, check_output_dir, check_writable_dir, console,
+from ._common import (MAX_WORKERS, UsageError, check_dataset_dir, check_output_dir, console,
                       err_console, print_json, state)
 
 
@@ -233,7 +233,7 @@ def _job_config(out: Path, *, feasibility: bool = True, **fields):
 
     DatasetStore.check_resume(out, seed=cfg.seed, stack={"hand": cfg.hand, "sim": cfg.sim},
                               params=cfg.model_dump(mode="json"), param_defaults=GenerateConfig.defaults())
-    check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
+    check_output_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
     check_job(cfg, out, feasibility=feasibility)
     return cfg
 

@@ -8,13 +8,9 @@ from typing import Optional
 import typer
 
 from ..errors import OmniDexError
-from ._common import check_output_file, console
+from ._common import UsageError, check_output_file, console
 
 grasps_app = typer.Typer(help="Look at a dataset's grasps.", no_args_is_help=True)
-
-
-class GraspsCommandError(OmniDexError):
-    """Bad arguments to ``omnidex grasps``."""
 
 
 @grasps_app.command("render")
@@ -38,7 +34,7 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
     from ..render.dataset import DatasetGrasps
 
     if grasp is not None and (obj is not None or type_ is not None or held):
-        raise GraspsCommandError("--grasp names one grasp; give it alone, or pick by --object / --type / --held")
+        raise UsageError("--grasp names one grasp; give it alone, or pick by --object / --type / --held")
     check_output_file(out, "--out", (".png",))
     grasps = DatasetGrasps.open(path)
     if grasp is not None:
@@ -51,10 +47,10 @@ def render(path: Path = typer.Argument(..., help="Dataset directory."),
             try:
                 feix = load_taxonomy().get(type_).id
             except OmniDexError as exc:
-                raise GraspsCommandError(f"--type {type_!r}: {exc}") from None
+                raise UsageError(f"--type {type_!r}: {exc}") from None
         matches = grasps.select(obj, feix, held)
         if index >= len(matches):
-            raise GraspsCommandError(f"--index {index}: only {len(matches)} grasp(s) match")
+            raise UsageError(f"--index {index}: only {len(matches)} grasp(s) match")
         rec = matches[index]
     picture = grasps.picture(rec, n_views=views, width=width, height=height)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -8,7 +8,7 @@ import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
-from ._common import (MAX_WORKERS, check_dataset_writable, check_intact, check_writable_dir, console, err_console,
+from ._common import (MAX_WORKERS, check_dataset_writable, check_intact, check_output_dir, console, err_console,
                       print_json)
 
 
@@ -66,7 +66,7 @@ def attach(app: typer.Typer) -> None:
             registry().get("sims", name)
         if _pending(path, sim, protocol):  # a complete dataset is summarised, also on a read-only file system
             check_dataset_writable(path, "DIR")
-            check_writable_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
+            check_output_dir(cache_root(), f"${CACHE_ENV} (the cache directory)")
         check_intact(path)
 
         with Progress(TextColumn("validating"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),

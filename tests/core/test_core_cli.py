@@ -85,3 +85,16 @@ def test_install_hints_survive_rich_markup(reg):
     """'pip install omnidex[sims]' must not be eaten as a rich markup tag in the table."""
     result = runner.invoke(app, ["plugins"])
     assert "omnidex[sims]" in result.output
+
+
+def test_grasps_render_bad_arguments_are_usage_errors(tmp_path):
+    from omnidex_core.cli._common import UsageError
+    from omnidex_core.cli.grasps_cmd import render
+
+    with pytest.raises(UsageError, match="--grasp names one grasp"):  # the CLI's one class for bad arguments
+        render(tmp_path, grasp="mug_000|t01|b000/0", obj="mug_000", type_=None, held=False, index=0,
+               out=tmp_path / "g.png", views=1, width=16, height=16)
+    r = runner.invoke(app, ["grasps", "render", str(tmp_path), "--grasp", "g", "--held", "--out",
+                            str(tmp_path / "g.png")])
+    assert r.exit_code == 2 and r.output.strip().startswith("error: --grasp names one grasp")
+    assert not (tmp_path / "g.png").exists()
