@@ -34,8 +34,9 @@ def attach(app: typer.Typer) -> None:
         text: Optional[str] = typer.Option(None, "--text", help="The instruction, e.g. \"pinch the mug's handle "
                                            "with thumb and index finger\"."),
         n: int = typer.Option(16, "--n", min=1, max=1024, help="Grasps to generate."),
-        refine: int = typer.Option(0, "--refine", min=0, max=1000, help="Refinement steps of DataGen's "
-                                   "energies (contact, penetration, limits)."),
+        refine: int = typer.Option(300, "--refine", min=0, max=1000, help="Steps of DataGen's optimiser from "
+                                   "the samples, under the type and part the text names; then DataGen's pregrasp "
+                                   "and squeeze (with --points: energy steps on the points). 0: none."),
         validate: bool = typer.Option(False, "--validate", help="Run the fc protocol in the simulator."),
         out: Optional[Path] = typer.Option(None, "--out", "-o", help="Write the grasps and their semantics "
                                            "(.json)."),
@@ -102,8 +103,8 @@ def attach(app: typer.Typer) -> None:
         grasps = generate(model, codec, cloud, text, n, steps=steps, guidance=guidance, sampler=sampler, seed=seed)
         fingers = instructed_fingers(text, hand_model.fingers)
         if refine:
-            grasps = run_refine(hand_model, grasps, cloud=cloud, asset=asset, fingers=fingers or None,
-                                steps=refine)
+            grasps = run_refine(hand_model, grasps, cloud=cloud, asset=asset, text=text, fingers=fingers or None,
+                                steps=refine, seed=seed)
         sem = realised(hand_model, grasps.grasp, asset=asset, cloud=cloud)
         verdicts = run_validate(hand_model.name, asset, grasps, sim=sim) if validate else None
         results = []

@@ -148,7 +148,8 @@ def attach(app: typer.Typer) -> None:
                                               "(default: the data's test split)."),
         rows: int = typer.Option(40, "--rows", min=1, help="Instructions evaluated (a seeded sample)."),
         n: int = typer.Option(4, "--n", min=1, help="Grasps per instruction and method."),
-        refine: int = typer.Option(30, "--refine", min=0, help="Refinement steps (DataGen's energies)."),
+        refine: int = typer.Option(300, "--refine", min=0, help="Steps of DataGen's optimiser from each "
+                                   "learned method's grasps (graspnet.refine.optimise_from)."),
         methods: str = typer.Option(",".join(("graspnet", "no_text", "retrieval", "datagen")), "--methods"),
         sim: str = typer.Option("mujoco", "--sim"),
         guidance: float = typer.Option(2.0, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),

@@ -46,7 +46,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
 __all__ = ["InitialSamplerConfig", "sample_initial_poses", "farthest_points", "SPREAD_SCALE", "joint_fingers",
-           "active_joint_mask", "collision_count", "NoInitialPosesError", "sample_starts"]
+           "active_joint_mask", "collision_count", "NoInitialPosesError", "sample_starts", "project_onto_surface"]
 
 
 class NoInitialPosesError(DataGenError):
@@ -168,8 +168,8 @@ class _Plan:
             self.valid = (lam >= 0) | facing
 
 
-def _project(asset: "ObjectAsset", sdf, origins: np.ndarray, dirs: np.ndarray) -> tuple[np.ndarray, np.ndarray,
-                                                                                            np.ndarray]:
+def project_onto_surface(asset: "ObjectAsset", sdf, origins: np.ndarray, dirs: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Project points onto the object surface along dirs (first hit), else by the SDF. Returns points, outward
     normals, face-part labels (-1 for SDF projections)."""
     n = len(origins)
@@ -330,7 +330,7 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     Kr = len(regions)
     o = cen.reshape(-1, 3).double().cpu().numpy()
     dd = dirs.reshape(-1, 3).double().cpu().numpy()
-    tp, tn, lab = _project(asset, sdf.to("cpu") if dev.type != "cpu" else sdf, o, dd)
+    tp, tn, lab = project_onto_surface(asset, sdf.to("cpu") if dev.type != "cpu" else sdf, o, dd)
     if cfg.snap_to_part:
         pid = asset.part_index(config.part)
         off = lab != pid

@@ -1,7 +1,7 @@
 """Evaluate a GraspNet checkpoint on held-out objects, beside its baselines (the paper's table "Semantic
 information-guided grasping generation").
 
-    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 30] [--json]
+    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 300] [--json]
 
 Trials: each evaluated row of ``DATA``'s test split (a validated grasp on a held-out object, its instruction the
 first of its descriptions) asks each method for ``n`` grasps on a fresh partial cloud of the object:
@@ -14,8 +14,10 @@ first of its descriptions) asks each method for ``n`` grasps on a fresh partial 
                on the evaluated objects (validated or not), its intended fingers, part and type; measured from the
                dataset's own tables (no new optimisation).
 
-The learned methods get the same ``--refine`` steps of DataGen's energies (``infer.refine``; its touch term on
-the fingers the instruction names, as ``omnidex grasp`` reads them, else on those already near the object). Per method:
+The learned methods get the same ``--refine`` steps of DataGen's optimiser from their grasps, then DataGen's
+pregrasp and squeeze (``infer.refine`` -> ``refine.optimise_from``): under the grasp type and part the instruction
+names for ``graspnet`` and ``retrieval``; ``no_text`` has no instruction, so each of its grasps is refined as the
+type and part it realises. Per method:
 GSR (fc protocol in the simulator), ACC_FC (realised contact fingers = the instructed set), ACC_GT (the
 Reasoner's classifier on the realised grasp gives the instructed Feix type), ACC_FA (the affordance vote is the
 instructed part), mean penetration (mm), diversity (mean pairwise distance of the normalised poses of one
@@ -109,7 +111,7 @@ def _bbox_centre(asset) -> np.ndarray:
 
 
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
-             rows: int = 40, n: int = 4, refine_steps: int = 30, sim: str = "mujoco", seed: int = 0,
+             rows: int = 40, n: int = 4, refine_steps: int = 300, sim: str = "mujoco", seed: int = 0,
              steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS,
              progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     from ..dataset import DatasetStore
@@ -179,8 +181,9 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
                     if len(chosen) == n:
                         break
                 st = _align([train_df.iloc[k] for k in chosen], train_centres, _bbox_centre(asset))
-            st = refine(hand, st, cloud=cloud, asset=asset, fingers=instructed_fingers(text, hand.fingers) or None,
-                        steps=refine_steps)
+            st = refine(hand, st, cloud=cloud, asset=asset, text=None if m == "no_text" else text,
+                        fingers=instructed_fingers(text, hand.fingers) or None, steps=refine_steps,
+                        seed=seed * 1009 + ri)
             seconds[m] += time.perf_counter() - t0
             sem = realised(hand, st.grasp, asset=asset)
             verdicts = validate(hand.name, asset, st, sim=sim)

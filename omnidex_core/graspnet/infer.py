@@ -1,9 +1,9 @@
-"""Grasps from a trained GraspNet: sample, optionally refine with DataGen's energies, measure what they touch,
+"""Grasps from a trained GraspNet: sample, optionally refine with DataGen's optimiser, measure what they touch,
 optionally validate in simulation.
 
     model, codec, info = load_checkpoint(ckpt, hand="leap")
     out = generate(model, codec, cloud, "pinch the mug's handle with thumb and index", n=16)
-    out = refine(hand, out, cloud=cloud, asset=asset, fingers=("thumb", "index"), steps=30)
+    out = refine(hand, out, cloud=cloud, asset=asset, text="pinch the mug's handle ...", steps=300)
     sem = realised(hand, out.grasp, asset=asset, cloud=cloud)
 
 Frames: ``cloud`` (N, 3) is in the object frame (metres); the model sees it centred on its mean and the decoded
@@ -95,77 +95,23 @@ def instructed_fingers(text: str, fingers: Sequence[str]) -> tuple[str, ...]:
     return ()
 
 
-def _near_fingers(hand: "HandModel", qpos: torch.Tensor, pts: torch.Tensor, within: float) -> list[tuple[str, ...]]:
-    from ..datagen.semantics import state_from_qpos
-
-    st = state_from_qpos(hand, qpos.float(), with_surface=False)
-    d = hand.link_signed_distance(st, pts[None].expand(len(qpos), -1, -1).to(hand.dtype)).amin(1)  # (B, L)
-    out = []
-    for b in range(len(qpos)):
-        out.append(tuple(f for f in hand.fingers
-                         if min(float(d[b, hand.link_names.index(ln)]) for ln in hand.meta.finger_links[f]) < within))
-    return out
-
-
 def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset: "ObjectAsset | None" = None,
-           fingers: Sequence[str] | None = None, steps: int = 30, lr: float = 2e-3) -> DecodedGrasps:
-    """A few dozen Adam steps of DataGen's energies on the grasp state (wrist, 6-D rotation, joints): the
-    ``finger`` touch term for ``fingers`` (default: per grasp, the fingers within 1 cm of the object), hand into
-    object (the asset's SDF, when there is an asset), object into hand, self-penetration and joint limits, with
-    ``EnergyWeights``' default weights. The squeeze keeps its joint offset from the grasp and the pregrasp its
-    back-off and joints."""
-    from ..datagen import EnergyWeights
-    from ..datagen.energies import (finger_touch, joint_limits, penetration_hand_into_object,
-                                    penetration_object_into_hand, self_penetration)
-    from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matrix, rotmat_to_quat_wxyz
+           text: str | None = None, fingers: Sequence[str] | None = None, steps: int = 300,
+           seed: int = 0) -> DecodedGrasps:
+    """Refined samples. With the object's surface (``asset``): DataGen's optimiser from the samples and DataGen's
+    pregrasp and squeeze (:func:`omnidex_core.graspnet.refine.optimise_from`), under the grasp type and part
+    ``text`` names (each sample's own where it names none, or without text). With only a point cloud: a few
+    energy steps on the points (:func:`omnidex_core.graspnet.refine.refine_on_points`, touch term on
+    ``fingers``), the squeeze and pregrasp kept from the samples."""
+    from .refine import instructed_part, instructed_type, optimise_from, refine_on_points
 
     if steps <= 0:
         return grasps
-    w = EnergyWeights()
-    dt = hand.dtype
-    pts = (torch.as_tensor(asset.sample_surface(1024, seed=0).points) if asset is not None
-           else torch.as_tensor(np.asarray(cloud))).to(dt)
-    sdf = asset.sdf(device=hand.device, geometry="mesh") if asset is not None else None
-    g = grasps.grasp.to(dt)
-    B = len(g)
-    groups = ([tuple(fingers)] * B if fingers else _near_fingers(hand, g, pts, 0.01))
-    pos = g[:, :3].clone().requires_grad_(True)
-    r6 = matrix_to_rot6d(quat_wxyz_to_rotmat(g[:, 3:7])).clone().requires_grad_(True)
-    q = g[:, 7:].clone().requires_grad_(True)
-    opt = torch.optim.Adam([pos, r6, q], lr=lr)
-    obj = pts[None].expand(B, -1, -1)
-    keys = sorted(set(groups))
-    rows = {k: torch.tensor([i for i, gr in enumerate(groups) if gr == k]) for k in keys}
-    for _ in range(steps):
-        st = hand.forward(pos, rot6d_to_matrix(r6), q, with_surface=sdf is not None)
-        e = w.pen_obj * penetration_object_into_hand(st, hand, obj) + w.spen * self_penetration(st, hand) \
-            + w.joints * joint_limits(q, hand)
-        if sdf is not None:
-            e = e + w.pen * penetration_hand_into_object(st, sdf)
-        total = e.sum()
-        for k in keys:
-            if not k:
-                continue
-            idx = rows[k]
-            sub = st if len(idx) == B else hand.forward(pos[idx], rot6d_to_matrix(r6[idx]), q[idx],
-                                                        with_surface=False)  # one group: the batch's state
-            total = total + w.touch * finger_touch(sub, hand, obj[idx], k, w.margin).sum()
-        opt.zero_grad()
-        total.backward()
-        opt.step()
-        with torch.no_grad():
-            q.copy_(hand.clamp(q))
-    with torch.no_grad():
-        R = rot6d_to_matrix(r6)
-        quat = rotmat_to_quat_wxyz(R)
-        new_g = torch.cat([pos, quat, q], 1).double()
-        old = grasps.grasp
-        old_R = quat_wxyz_to_rotmat(old[:, 3:7].to(dt))
-        back = (old_R.transpose(1, 2) @ (grasps.pregrasp[:, :3] - old[:, :3]).to(dt)[..., None])[..., 0]
-        pre = torch.cat([pos + (R @ back[..., None])[..., 0], quat, grasps.pregrasp[:, 7:].to(dt)], 1).double()
-        sq_q = hand.clamp((q + (grasps.squeeze[:, 7:] - old[:, 7:]).to(dt)))
-        sq = torch.cat([pos, quat, sq_q], 1).double()
-    return DecodedGrasps(pre, new_g, sq)
+    if asset is None:
+        return refine_on_points(hand, grasps, cloud=cloud, fingers=fingers, steps=steps)
+    t = instructed_type(text) if text else None
+    p = instructed_part(text, asset) if text else None
+    return optimise_from(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
 
 
 def realised(hand: "HandModel", qpos: torch.Tensor, *, asset: "ObjectAsset | None" = None,
