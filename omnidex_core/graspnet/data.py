@@ -26,7 +26,7 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pyarrow as pa
@@ -34,6 +34,9 @@ import pyarrow.parquet as pq
 
 from ..errors import DatasetError, GraspNetError
 from ..fileio import atomic_target, atomic_write_text
+
+if TYPE_CHECKING:
+    from ..dataset import DatasetStore
 
 __all__ = ["DataParams", "GraspNetData", "build_data", "load_data", "data_meta", "check_sources", "SPLITS"]
 
@@ -91,13 +94,15 @@ def _text(v: Any) -> str:
     return str(v)
 
 
-def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None) -> None:
-    """Every dataset opens and has a ``reasoning`` table and an fc validation table (checked before any work)."""
+def _open_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None) -> list[tuple[DatasetStore, str]]:
+    """Each dataset opened once, with its fc validation table: ``(store, table)``; every one must open and have a
+    ``reasoning`` table and an fc validation table."""
     from ..dataset import DatasetStore
     from ..reasoner import REASONING_TABLE
 
     if not datasets:
         raise GraspNetError("give at least one dataset directory")
+    out = []
     for path in datasets:
         try:
             store = DatasetStore.open(path)
@@ -105,18 +110,21 @@ def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = 
             raise GraspNetError(str(exc)) from None
         if REASONING_TABLE not in store.tables():
             raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason run {path} first")
-        _validation_table(store, sim)
+        out.append((store, _validation_table(store, sim)))
+    return out
 
 
-def described_grasps(path: str | os.PathLike[str], sim: str | None = None) -> tuple[list[dict[str, Any]], str]:
-    """The validated, described grasps of one dataset as row dicts (without split / clouds) and its hand."""
-    from ..dataset import DatasetStore
+def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None) -> None:
+    """Every dataset opens and has a ``reasoning`` table and an fc validation table (checked before any work)."""
+    _open_sources(datasets, sim)
+
+
+def described_grasps(store: DatasetStore, vt: str) -> tuple[list[dict[str, Any]], str]:
+    """The validated (fc table ``vt``), described grasps of one opened dataset as row dicts (without split /
+    clouds) and its hand."""
     from ..reasoner import REASONING_TABLE
 
-    store = DatasetStore.open(path)
-    if REASONING_TABLE not in store.tables():
-        raise GraspNetError(f"{path}: no {REASONING_TABLE!r} table; run omnidex reason run {path} first")
-    vt = _validation_table(store, sim)
+    path = store.root
     g = store.read("grasps").to_pandas()
     v = store.read(vt, columns=["grasp_id", "success"]).to_pandas()
     r = store.read(REASONING_TABLE).to_pandas()
@@ -167,20 +175,20 @@ def described_grasps(path: str | os.PathLike[str], sim: str | None = None) -> tu
 def build_data(datasets: Sequence[str | os.PathLike[str]], out: str | os.PathLike[str], params: DataParams,
                progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Build ``out`` from ``datasets`` (see the module docstring); returns the meta.json content."""
-    from ..dataset import DatasetStore
     from ..objects.pointcloud import partial_point_cloud
     from ..sim.validate import dataset_object
 
-    check_sources(datasets, params.sim)
+    sources = _open_sources(datasets, params.sim)
     if not 0 <= params.val_fraction < 1:
         raise GraspNetError(f"--val-fraction must be in [0, 1), got {params.val_fraction}")
     if params.clouds < 1 or params.n_points < 1:
         raise GraspNetError("--clouds and --points must be >= 1")
     rows: list[dict[str, Any]] = []
     hand = ""
-    for path in datasets:
+    for store, vt in sources:
+        path = store.root
         try:
-            got, h = described_grasps(path, params.sim)
+            got, h = described_grasps(store, vt)
         except DatasetError as exc:
             raise GraspNetError(str(exc)) from None
         if h and hand and h != hand:
@@ -201,15 +209,16 @@ def build_data(datasets: Sequence[str | os.PathLike[str]], out: str | os.PathLik
         k = min(params.heldout_instructions, len(desc) - 1) if len(desc) > 1 else 0
         r["instructions"], r["heldout_instructions"] = desc[:len(desc) - k] if k else desc, desc[len(desc) - k:]
         r["split"] = "test" if r["object"] in test else ("val" if rng.random() < params.val_fraction else "train")
-    # clouds: one store per dataset to load its objects (the copy beside the grasps)
+    # clouds: each object from the first dataset with grasps on it (the copy beside the grasps)
+    stores = {str(store.root.resolve()): store for store, _ in sources}
     src = {}
     for r in rows:
-        src.setdefault(r["object"], r["dataset"])
+        src.setdefault(r["object"], stores[r["dataset"]])
     clouds = {"object": [], "cloud": [], "points": []}
     total = len(objects) * params.clouds
     done = 0
     for oi, obj in enumerate(objects):
-        asset = dataset_object(DatasetStore.open(src[obj]), obj)
+        asset = dataset_object(src[obj], obj)
         for c in range(params.clouds):
             pc = partial_point_cloud(asset, n_points=params.n_points, n_views=1, seed=params.seed * 100003 +
                                      oi * 1009 + c, noise_std=params.noise_std)

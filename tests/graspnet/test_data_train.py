@@ -38,6 +38,22 @@ def test_data_rows_splits_and_clouds(tiny_data):
         assert np.abs(c).max() < 0.5  # object frame, metres
 
 
+def test_data_opens_each_source_dataset_once(tmp_path, tiny_dataset, tiny_data, monkeypatch):
+    from omnidex_core.dataset import DatasetStore
+    from omnidex_core.graspnet.data import DataParams, build_data
+
+    opened = []
+    real = DatasetStore.open.__func__
+    monkeypatch.setattr(DatasetStore, "open", classmethod(lambda cls, root: (opened.append(str(root)),
+                                                                             real(cls, root))[1]))
+    build_data([tiny_dataset], tmp_path / "d", DataParams(test_objects=("cup_000",), clouds=2, n_points=128,
+                                                         val_fraction=0.2))
+    assert opened == [str(tiny_dataset)]  # checked, read and its objects loaded through one store
+    a, b = load_data(tmp_path / "d"), load_data(tiny_data)
+    assert a.grasps.equals(b.grasps) and a.clouds.keys() == b.clouds.keys()
+    assert all(np.array_equal(a.clouds[k], b.clouds[k]) for k in a.clouds)
+
+
 def test_data_without_reasoning_says_so(tmp_path):
     ds = write_dataset(tmp_path / "ds", reasoning=False).root
     res = CliRunner().invoke(app, ["graspnet", "data", str(ds), "--out", str(tmp_path / "out")])
