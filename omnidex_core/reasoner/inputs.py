@@ -1,7 +1,11 @@
 """The reasoner's inputs H (hand), O (object) and C (contact), computed once per grasp in core.
 
 C reuses DataGen's contact semantic map (:func:`omnidex_core.datagen.semantics.contact_map`) and affordance vote
-(:func:`~omnidex_core.datagen.semantics.affordance_votes`): one implementation of the paper's M_c and a*.
+(:func:`~omnidex_core.datagen.semantics.affordance_votes`): one implementation of the paper's M_c and a*. Which
+links touch is each link's distance to the object's collision surface (:mod:`.contacts`), what the simulator
+measures, not whether one of the map's samples fell within delta (on a large or concave object the samples are
+too sparse, and the mesh lies inside the surface the simulator collides with); each touching link's contact
+point gives its part and its kind of hand surface, as a simulator's contact point does for the labeller.
 V (views) is in :mod:`.views`. Every model here is what a backend is shown (the agents' prompts carry them as
 JSON); nothing DataGen intended (the plan's columns) is ever part of them.
 
@@ -19,14 +23,15 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..datagen.semantics import affordance_votes, contact_map, part_counts
 from ..sim.protocols import FCProtocol
 from .affordance import part_affordance
-from .handfeatures import apertures, finger_flexion, hand_geometry, link_role, thumb_opposition
+from .contacts import REACH_M, contact_kinds, link_distances, touching
+from .handfeatures import apertures, finger_flexion, hand_geometry, thumb_opposition
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
     from ..objects.asset import ObjectAsset
 
-#: delta of the reasoner's contact map: the fc protocol's contact margin, so C counts as touching what the
-#: simulator counts (DataGen's own map uses 3 mm); 8192 samples put ~2 mm between samples on a 20 cm object.
+#: delta of the reasoner's contacts and contact map: the fc protocol's contact margin, so C counts as touching what
+#: the simulator counts (DataGen's own map uses 3 mm).
 CONTACT_DELTA = FCProtocol.model_fields["contact_margin_m"].default
 CONTACT_POINTS = 8192
 
@@ -70,15 +75,19 @@ class ObjectInfo(_M):
 class ContactInfo(_M):
     """C: the contact semantic map summarised, and the affordance vote a*."""
 
-    link_points: dict[str, int] = Field(description="hand link -> object surface samples within delta of it")
-    fingers: list[str]
-    links: list[str]
+    link_points: dict[str, int] = Field(description="hand link -> object surface samples within delta of it (the "
+                                        "contact semantic map M_c)")
+    link_distance_mm: dict[str, float] = Field(default_factory=dict, description="hand link -> its distance to the "
+                                               "object's collision surface (negative: pressed in), nearest first, "
+                                               "links within 10 mm")
+    fingers: list[str] = Field(description="fingers with a link in contact")
+    links: list[str] = Field(description="hand links in contact: within delta of the object's collision surface")
     palm_contact: bool
     roles: dict[str, list[str]] = Field(description="finger -> phalanges touching (proximal / middle / distal)")
     regions: dict[str, list[str]] = Field(description="finger -> surface kinds touching (pad / tip / side)")
     part_points: dict[str, int] = Field(description="object part -> in-contact samples")
-    link_parts: dict[str, str] = Field(default_factory=dict, description="hand link -> the part of its deepest "
-                                       "in-contact point")
+    link_parts: dict[str, str] = Field(default_factory=dict, description="hand link in contact -> the object "
+                                       "part at its contact point")
     vote_part: str = Field(description="a*: the part with the most in-contact samples ('' = none)")
     vote_affordance: str
     delta_mm: float
@@ -115,32 +124,6 @@ def object_info(asset: "ObjectAsset") -> ObjectInfo:
     return info
 
 
-def _region_kinds(hand: "HandModel", st, pts: torch.Tensor, link: torch.Tensor, dist: torch.Tensor
-                  ) -> list[dict[str, set[str]]]:
-    """Per grasp, finger -> the kind (pad / tip / side) of the hand region nearest the deepest in-contact object
-    point of each of its links (one reading per link, as a simulator reports one contact per link)."""
-    regions = hand.meta.regions
-    region_link = st.contact_link.cpu().numpy()
-    region_of = st.contact_region.cpu().numpy()
-    P = pts.cpu().numpy()
-    out = []
-    for b in range(link.shape[0]):
-        per: dict[str, set[str]] = {}
-        lk, dd = link[b].cpu().numpy(), dist[b].cpu().numpy()
-        cp = st.contact_points[b].cpu().numpy()
-        for li in np.unique(lk[lk >= 0]):
-            idx = np.nonzero(lk == li)[0]
-            deepest = P[idx[np.argmin(dd[idx])]]
-            cand = np.nonzero(region_link == li)[0]
-            if not len(cand):
-                continue
-            r = regions[region_of[cand[np.argmin(((cp[cand] - deepest) ** 2).sum(1))]]]
-            if r.finger is not None:
-                per.setdefault(r.finger, set()).add(r.kind)
-        out.append(per)
-    return out
-
-
 @torch.no_grad()
 def compute_inputs(hand: "HandModel", asset: "ObjectAsset", qpos, grasp_ids: list[str] | None = None,
                    delta: float = CONTACT_DELTA, n_points: int = CONTACT_POINTS) -> list[GraspInputs]:
@@ -153,38 +136,34 @@ def compute_inputs(hand: "HandModel", asset: "ObjectAsset", qpos, grasp_ids: lis
     cm = contact_map(hand, asset, qpos, delta=delta, n_points=n_points)
     counts = part_counts(cm, len(asset.parts)).cpu().numpy()
     votes = affordance_votes(counts, asset.part_names)
+    from scipy.spatial import cKDTree
+
     from ..datagen.semantics import state_from_qpos
 
     st = state_from_qpos(hand, qpos, with_surface=False)
-    kinds = _region_kinds(hand, st, cm.points, cm.link, cm.distance)
+    dist, near = link_distances(hand, asset, st)
+    tree, sample_part = cKDTree(cm.points.cpu().numpy()), cm.part.cpu().numpy()
     g = hand_geometry(hand)
     O = object_info(asset)
-    finger_of = {ln: f for f, lns in hand.meta.finger_links.items() for ln in lns}
     out = []
     joints = qpos[:, 7:].numpy()
     opps, aps = thumb_opposition(hand, joints), apertures(hand, joints)
     link_np = cm.link.cpu().numpy()
-    part_np = cm.part.cpu().numpy()
     for b in range(B):
         q = qpos[b, 7:].numpy()
         lk = link_np[b]
         ids, n = np.unique(lk[lk >= 0], return_counts=True)
         link_points = {hand.link_names[i]: int(c) for i, c in zip(ids, n)}
-        dist_b = cm.distance[b].cpu().numpy()
-        link_parts = {}
-        for i in ids:
-            sel = np.nonzero(lk == i)[0]
-            link_parts[hand.link_names[i]] = asset.part_names[int(part_np[sel[np.argmin(dist_b[sel])]])]
-        links = list(link_points)
-        fingers = [f for f in hand.fingers if any(finger_of.get(ln) == f for ln in links)]
-        roles: dict[str, list[str]] = {}
-        for ln in links:
-            f = finger_of.get(ln)
-            if f is not None:
-                r = link_role(hand, ln)
-                roles.setdefault(f, [])
-                if r not in roles[f]:
-                    roles[f].append(r)
+        touch = np.nonzero(dist[b] < delta)[0]
+        links = [hand.link_names[i] for i in touch]
+        fingers, roles, palm = touching(hand, links)
+        # each touching link's contact point (its point nearest the object): the part of the object sample
+        # nearest it, the kind of hand surface there
+        link_parts = {hand.link_names[i]: asset.part_names[int(sample_part[tree.query(near[b, i])[1]])]
+                      for i in touch}
+        kinds = contact_kinds(hand, st, b, [(hand.link_names[i], near[b, i]) for i in touch])
+        near_mm = {hand.link_names[i]: round(float(dist[b, i]) * 1000, 1) for i in np.argsort(dist[b], kind="stable")
+                   if dist[b, i] < REACH_M}
         opp = float(opps[b])
         H = HandInfo(name=hand.meta.name, fingers=list(hand.fingers),
                      links={f: list(v) for f, v in hand.meta.finger_links.items()}, palm_link=hand.meta.palm_link,
@@ -193,9 +172,9 @@ def compute_inputs(hand: "HandModel", asset: "ObjectAsset", qpos, grasp_ids: lis
                      thumb_opposition=round(opp, 3), thumb_abducted=bool(opp > g.thumb_threshold),
                      aperture_mm=round(float(aps[b]) * 1000, 1), max_aperture_mm=round(g.max_aperture * 1000, 1))
         parts = {asset.part_names[p]: int(counts[b, p]) for p in range(len(asset.parts)) if counts[b, p] > 0}
-        C = ContactInfo(link_points=link_points, fingers=fingers, links=links,
-                        palm_contact=hand.meta.palm_link in link_points, roles=roles,
-                        regions={f: sorted(v) for f, v in kinds[b].items()}, part_points=parts, link_parts=link_parts, vote_part=votes[b],
+        C = ContactInfo(link_points=link_points, link_distance_mm=near_mm, fingers=fingers, links=links,
+                        palm_contact=palm, roles=roles, regions={f: sorted(v) for f, v in kinds.items()},
+                        part_points=parts, link_parts=link_parts, vote_part=votes[b],
                         vote_affordance=part_affordance(asset, votes[b]) if votes[b] else "None",
                         delta_mm=delta * 1000)
         out.append(GraspInputs(grasp_id=(grasp_ids[b] if grasp_ids else str(b)), hand=H, object=O, contact=C))

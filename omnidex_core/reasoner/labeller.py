@@ -21,7 +21,8 @@ from ..sim import GraspStates
 from ..sim.protocols import FCProtocol
 from .affordance import part_affordance
 from .definitions import DefinitionLabel, GraspState, apply_definitions, type_definitions
-from .handfeatures import apertures, finger_flexion, hand_geometry, link_role, thumb_opposition
+from .contacts import contact_kinds, touching
+from .handfeatures import apertures, finger_flexion, hand_geometry, thumb_opposition
 from .inputs import GraspInputs, object_info
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -55,36 +56,10 @@ class RealisedGrasp:
                           "regions": {k: sorted(v) for k, v in self.state.regions.items()}}}
 
 
-def _contact_kinds(hand: "HandModel", qpos_obj: np.ndarray, contacts_obj: list[tuple[str, np.ndarray]]
-                   ) -> dict[str, set[str]]:
-    """finger -> kinds of the hand regions (pad / tip / side) nearest each simulator contact on that link."""
-    from ..datagen.semantics import state_from_qpos
-
-    st = state_from_qpos(hand, torch.as_tensor(qpos_obj[None]), with_surface=False)
-    cp = st.contact_points[0].cpu().numpy()
-    rlink = st.contact_link.cpu().numpy()
-    rid = st.contact_region.cpu().numpy()
-    out: dict[str, set[str]] = {}
-    for link, p in contacts_obj:
-        li = hand.link_names.index(link)
-        cand = np.nonzero(rlink == li)[0]
-        if not len(cand):
-            continue
-        r = hand.meta.regions[rid[cand[np.argmin(((cp[cand] - p) ** 2).sum(1))]]]
-        if r.finger is not None:
-            out.setdefault(r.finger, set()).add(r.kind)
-    return out
-
-
 def _grasp_state(hand: "HandModel", q: np.ndarray, links: list[str], part_size: list[float]) -> GraspState:
     g = hand_geometry(hand)
-    finger_of = {ln: f for f, lns in hand.meta.finger_links.items() for ln in lns}
-    digits = {finger_of[ln] for ln in links if ln in finger_of}
-    roles: dict[str, set[str]] = {}
-    for ln in links:
-        if ln in finger_of:
-            roles.setdefault(finger_of[ln], set()).add(link_role(hand, ln))
-    return GraspState(palm=hand.meta.palm_link in links, digits=digits, roles=roles,
+    _, roles, palm = touching(hand, links)
+    return GraspState(palm=palm, digits=set(roles), roles={f: set(v) for f, v in roles.items()},
                       thumb_abducted=float(thumb_opposition(hand, q)[0]) > g.thumb_threshold,
                       flexion=finger_flexion(hand, q), part_size_mm=list(part_size),
                       aperture_mm=float(apertures(hand, q)[0]) * 1000)
@@ -102,6 +77,7 @@ def state_from_inputs(inputs: GraspInputs) -> GraspState:
 def label_realised(hand: "HandModel", asset: "ObjectAsset", states: list[GraspStates], sim: str = "mujoco",
                    protocol: FCProtocol | None = None) -> list[RealisedGrasp]:
     """Close each grasp in the simulator and label what it realised (see the module doc)."""
+    from ..datagen.semantics import state_from_qpos
     from ..datagen.settle import in_object_frame
     from ..datagen.states import quat_wxyz_to_rotmat
     from ..sim.validate import SceneCache
@@ -142,11 +118,11 @@ def label_realised(hand: "HandModel", asset: "ObjectAsset", states: list[GraspSt
                 votes[name] = votes.get(name, 0) + 1
             part = max(sorted(votes), key=lambda k: votes[k]) if votes else ""
             gs = _grasp_state(hand, q, links, sizes.get(part, O.size_mm))
-            gs.regions = _contact_kinds(hand, qpos, on_obj)
+            gs.regions = contact_kinds(hand, state_from_qpos(hand, torch.as_tensor(qpos[None]), with_surface=False),
+                                       0, on_obj)
             lab = apply_definitions(gs, defs)
-            finger_of = {ln: f for f, lns in hand.meta.finger_links.items() for ln in lns}
-            fingers = [f for f in hand.fingers if f in {finger_of.get(ln) for ln in links}]
-            out.append(RealisedGrasp(list(qpos), links, fingers, hand.meta.palm_link in links, part,
+            fingers, _, palm = touching(hand, links)
+            out.append(RealisedGrasp(list(qpos), links, fingers, palm, part,
                                      part_affordance(asset, part) if part else "None", lab, gs))
     finally:
         scenes.close()

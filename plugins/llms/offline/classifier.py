@@ -1,7 +1,7 @@
 """The offline backend's reasoning, one method per agent, from the request's payload only.
 
-Interaction: contact fingers and links from the contact map C (links with at least ``min_points`` samples within
-delta); without C, fingers guessed from their flexion. The affordance is the class of the voted part a*; without
+Interaction: contact fingers and links from C (the links within delta of the object's collision surface); without
+C, fingers guessed from their flexion. The affordance is the class of the voted part a*; without
 affordance info, the object's main body's class. Human-likeness: the thumb or palm opposes, two digits hold.
 
 Taxonomy (chain of thought in the paper's order): the contact type from C (palm contact -> palm opposition; the
@@ -39,8 +39,8 @@ class OfflineBackend(ReasoningBackend):
     cacheable = False
     repairable = False
 
-    def __init__(self, min_points: int = 1, **_: object):
-        self.min_points = int(min_points)
+    def __init__(self, **_: object):
+        pass
 
     def complete(self, request: AgentRequest) -> AgentReply:
         p = request.payload
@@ -59,16 +59,12 @@ class OfflineBackend(ReasoningBackend):
     # -- interaction ---------------------------------------------------------------------------------------------
     def interaction(self, p: InteractionInput) -> InteractionOutput:
         c, h = p.contact, p.hand
-        if c is not None:
-            links = [ln for ln, n in c.link_points.items() if n >= self.min_points]
-            finger_of = {ln: f for f, lns in (h.links if h else {}).items() for ln in lns}
-            if not finger_of:
-                finger_of = {ln: f for f in c.fingers for ln in c.links if ln in c.links}
-            fingers = [f for f in p.hand_fingers if any(finger_of.get(ln) == f for ln in links)] if h else \
-                [f for f in c.fingers]
-            palm = c.palm_contact and c.link_points.get(h.palm_link if h else "", self.min_points) >= self.min_points
-            check = f"contact map: {len(c.links)} links within {c.delta_mm:g} mm, {len(links)} with >= " \
-                    f"{self.min_points} samples kept"
+        if c is not None:  # C's contacts: the links within delta of the object's collision surface
+            links = list(c.links)
+            fingers = [f for f in p.hand_fingers if f in set(c.fingers)]
+            palm = c.palm_contact
+            check = f"{len(links)} links within {c.delta_mm:g} mm of the object's collision surface; the contact " \
+                    f"map has samples within {c.delta_mm:g} mm of {len(c.link_points)}"
         else:
             fl = h.flexion if h else {}
             fingers = [f for f in p.hand_fingers if fl.get(f, 0.5) >= 0.45]
