@@ -14,6 +14,7 @@ SDF; its arg-min is the link's contact point, as the simulator's nearest point i
 
     dist, point = link_distances(hand, asset, state)     # (B, L) m, (B, L, 3) object frame
     fingers, roles, palm = touching(hand, links)
+    part = touched_part(link_parts, depth)               # the part the grasp touches (labeller and classifier)
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
     from ..objects.asset import ObjectAsset
 
-__all__ = ["PROBE_SPACING", "REACH_M", "finger_of_link", "touching", "contact_kinds", "contact_probe", "link_distances"]
+__all__ = ["PROBE_SPACING", "REACH_M", "finger_of_link", "touching", "touched_part", "contact_kinds", "contact_probe", "link_distances"]
 
 #: Spacing of the surface samples a link's distance is measured at (m): under the 2 mm contact margin, so that
 #: where a link face lies within the margin of the object some sample does too (a curved link on a flat face
@@ -65,6 +66,20 @@ def touching(hand: "HandModel", links: list[str]) -> tuple[list[str], dict[str, 
             if r not in roles[f]:
                 roles[f].append(r)
     return [f for f in hand.fingers if f in roles], roles, hand.meta.palm_link in links
+
+
+def touched_part(link_parts: dict[str, str], depth: dict[str, float]) -> str:
+    """The part a grasp touches: the part most touching links touch (each link's contact point's part); ties go
+    to the part of the deepest contact (the smallest distance in ``depth``: the part pressed hardest), then to
+    the part's name. ``""`` when no link touches."""
+    if not link_parts:
+        return ""
+    per: dict[str, int] = {}
+    for part in link_parts.values():
+        per[part] = per.get(part, 0) + 1
+    top = max(per.values())
+    deepest = {part: min(depth.get(ln, math.inf) for ln, p in link_parts.items() if p == part) for part in per}
+    return min((part for part, n in per.items() if n == top), key=lambda part: (deepest[part], part))
 
 
 def contact_kinds(hand: "HandModel", state, b: int, contacts: list[tuple[str, np.ndarray]]) -> dict[str, set[str]]:

@@ -5,8 +5,8 @@ For each grasp: reset at the pregrasp, close pregrasp -> grasp -> squeeze (:meth
 the simulator's contacts with the object (links within the protocol's 2 mm contact margin), where the fingers
 stopped and where the object went. The realised state (wrist and joints in the frame of the moved object) is what
 the benchmark's classifier is given; the labels come from the simulator's contact list, not from the contact map
-the classifier reads: palm contact, digits and phalanges touching, the part touched (the object part nearest the
-contact points, by vote), thumb abduction and flexion from the realised joints, aperture against the part's size.
+the classifier reads: palm contact, digits and phalanges touching, the part touched (:func:`.contacts.touched_part`:
+the part nearest most links' contact points; ties: the deepest contact's), thumb abduction and flexion from the realised joints, aperture against the part's size.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from ..sim import GraspStates
 from ..sim.protocols import FCProtocol
 from .affordance import part_affordance
 from .definitions import DefinitionLabel, GraspState, apply_definitions, type_definitions
-from .contacts import contact_kinds, touching
+from .contacts import contact_kinds, touched_part, touching
 from .handfeatures import apertures, finger_flexion, hand_geometry, thumb_opposition
 from .inputs import GraspInputs, object_info
 
@@ -107,16 +107,14 @@ def label_realised(hand: "HandModel", asset: "ObjectAsset", states: list[GraspSt
             world = torch.tensor(np.concatenate([st.grasp.as_qpos()[:7], q])[None])
             qpos = in_object_frame(world, torch.tensor(np.asarray(now.pos, float)[None]), R)[0].numpy()
             links = sorted({c.hand_link for c in contacts})
-            votes: dict[str, int] = {}
             Rn = R[0].numpy()
-            on_obj = []
-            for c in contacts:
+            on_obj, link_parts, depth = [], {}, {}
+            for c in contacts:  # one per link: its point nearest the object
                 p_obj = Rn.T @ (np.asarray(c.position, float) - np.asarray(now.pos, float))
                 on_obj.append((c.hand_link, p_obj))
-                lab = int(labels[np.argmin(((pts - p_obj) ** 2).sum(1))])
-                name = asset.part_names[lab]
-                votes[name] = votes.get(name, 0) + 1
-            part = max(sorted(votes), key=lambda k: votes[k]) if votes else ""
+                link_parts[c.hand_link] = asset.part_names[int(labels[np.argmin(((pts - p_obj) ** 2).sum(1))])]
+                depth[c.hand_link] = float(c.distance)
+            part = touched_part(link_parts, depth)
             gs = _grasp_state(hand, q, links, sizes.get(part, O.size_mm))
             gs.regions = contact_kinds(hand, state_from_qpos(hand, torch.as_tensor(qpos[None]), with_surface=False),
                                        0, on_obj)

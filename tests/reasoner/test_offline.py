@@ -100,13 +100,33 @@ def test_empty_dataset_is_an_error(tmp_path):
         reason_dataset(tmp_path / "empty", "offline")
 
 
-def test_metrics_report_agreement_and_kls_from_the_reasoning(small_dataset):
+def test_metrics_report_agreement_and_kls_from_the_reasoning(small_dataset, tmp_path, bench_rows):
     from omnidex_core.reasoner.metrics import reasoning_metrics
 
     assert reasoning_metrics(small_dataset) is None  # no reasoning yet
     reason_dataset(small_dataset, "offline")
-    m = reasoning_metrics(small_dataset)
+    pred = DatasetStore.open(small_dataset).to_pandas(REASONING_TABLE).sort_values("grasp_id")
+    # a dataset of the same states whose DataGen columns agree with the reasoning on known grasps only:
+    # fingers on the first 6 of 9, palm contact on all but 2, the voted part on the first 4
+    rows = bench_rows[:9]
+    answers = {a["grasp_id"]: a for a in pred.to_dict("records")}
+
+    def realised(r):
+        i = rows.index(r)
+        a = answers[f"{r['hand']}|{r['object']}|{i // 3:03d}/{i % 3}"]  # write_dataset's id of row i
+        fingers = list(a["contact_fingers"]) if i < 6 else (["index"] if list(a["contact_fingers"]) == ["thumb"]
+                                                           else ["thumb"])
+        return dict(contact_fingers=fingers, palm_contact=bool(a["palm_contact"]) != (i in (2, 7)),
+                    affordance_vote=a["part"] if i < 4 else "no_such_part")
+
+    other = write_dataset(tmp_path / "known", rows, intended=realised).root
+    reason_dataset(other, "offline")
+    again = DatasetStore.open(other).to_pandas(REASONING_TABLE).sort_values("grasp_id")
+    assert again["contact_fingers"].map(list).tolist() == pred["contact_fingers"].map(list).tolist()
+    m = reasoning_metrics(other)
     assert m.grasps == 9 and m.answered == 9 and m.failed == 0
+    assert m.fingers_agree == pytest.approx(6 / 9) and m.palm_agree == pytest.approx(7 / 9)
+    assert m.part_agree == pytest.approx(4 / 9)
     assert m.kl_type is not None and 0 <= m.kl_type <= np.log(32) + 1e-9
     assert m.kl_affordance is not None and m.kl_affordance >= 0
-    assert m.type_agree_intended is not None and 0 <= m.fingers_agree <= 1
+    assert m.type_agree_intended is not None

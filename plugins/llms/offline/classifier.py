@@ -1,8 +1,10 @@
 """The offline backend's reasoning, one method per agent, from the request's payload only.
 
 Interaction: contact fingers and links from C (the links within delta of the object's collision surface); without
-C, fingers guessed from their flexion. The affordance is the class of the voted part a*; without
-affordance info, the object's main body's class. Human-likeness: the thumb or palm opposes, two digits hold.
+C, fingers guessed from their flexion. The affordance is the class of the part touched (the part most links touch
+at their contact points, ties: the deepest contact's; :func:`omnidex_core.reasoner.contacts.touched_part`, the
+labeller's rule too), the vote a* when no link touches; without affordance info, the object's main body's class.
+Human-likeness: the thumb or palm opposes, two digits hold.
 
 Taxonomy (chain of thought in the paper's order): the contact type from C (palm contact -> palm opposition; the
 thumb adducted against an index touching with its side -> side; else pad), the coarse class from it, then the fine
@@ -24,6 +26,7 @@ from omnidex_core.reasoner.affordance import AFFORDANCE_TASKS, category_prior
 from omnidex_core.reasoner.agents import (DescriptorInput, DescriptorOutput, InteractionInput, InteractionOutput,
                                           SingleInput, SingleOutput, TaxonomyInput, TaxonomyOutput)
 from omnidex_core.reasoner.backend import AgentReply, AgentRequest, ReasoningBackend
+from omnidex_core.reasoner.contacts import touched_part
 from omnidex_core.reasoner.definitions import FLEXION_BANDS, TypeDefinition, part_shape
 from omnidex_core.reasoner.kb import knowledge_base
 
@@ -71,16 +74,10 @@ class OfflineBackend(ReasoningBackend):
             palm = bool(h) and sum(fl.get(f, 0) for f in fingers) / max(len(fingers), 1) > 0.55
             links = [h.links[f][-1] for f in fingers] if h else []
             check = "no contact map given: contacts guessed from finger flexion"
-        part = (c.vote_part if c is not None else "") or ""
-        if c is not None and c.link_parts:  # the part most links touch (their deepest points); ties: the vote a*
-            per: dict[str, int] = {}
-            for ln in links:
-                if ln in c.link_parts:
-                    per[c.link_parts[ln]] = per.get(c.link_parts[ln], 0) + 1
-            if per:
-                top = max(per.values())
-                leaders = sorted(k for k, v in per.items() if v == top)
-                part = part if part in leaders else leaders[0]
+        part = ""
+        if c is not None:  # the part most links touch at their contact points; ties: the deepest contact's
+            part = touched_part({ln: c.link_parts[ln] for ln in links if ln in c.link_parts}, c.link_distance_mm) \
+                or c.vote_part
         classes = {q.name: q.affordance for q in p.object.parts}
         aff = classes.get(part, "None") if part else "None"
         if aff == "None" and not part:
