@@ -1,9 +1,9 @@
 """How often one command hashes a dataset's parts, and how long it takes: runs ``omnidex ARGS...`` (default
 ``validate DATASET``) in a fresh process per repeat, counting the sha256 passes over part files
 (``omnidex_core.dataset.store._file_sum``). Prints the parts it checked, the hashes of them (and per part; the
-writer's hash of a part it writes is counted apart) and the command's wall time (in process, after imports; median
-of the repeats). On an already validated dataset ``validate`` only checks and summarises it and writes nothing, so
-repeats are alike; a command that writes (``validate COPY --protocol gravity6`` on a copy) takes ``--repeat 1``.
+writer's hash of a part it writes is counted apart), how often it parsed the parts that have no recorded sum, and
+the command's wall time (in process, after imports; median of the repeats). On an already validated dataset
+``validate`` only checks and summarises it and writes nothing, so repeats are alike; a command that writes (``validate COPY --protocol gravity6`` on a copy) takes ``--repeat 1``.
 
     python benchmarks/diagnostics/bench_dataset_hashing.py DATASET [--repeat 5] [-- dataset check DATASET --dry-run]
 """
@@ -28,6 +28,9 @@ def counted(path):
     calls.append(str(path))
     return real(path)
 store._file_sum = counted
+parses = []  # the check of a part without a recorded sum parses it whole (read_table(path), no options)
+read_table = store.pq.read_table
+store.pq.read_table = lambda path, **kw: (kw or parses.append(str(path)), read_table(path, **kw))[1]
 t0 = time.perf_counter()
 try:
     app(sys.argv[1:], standalone_mode=False)
@@ -36,6 +39,7 @@ except SystemExit:
 seconds = time.perf_counter() - t0
 checks = [c for c in calls if not c.rsplit("/", 1)[-1].startswith(".tmp-")]  # not the writer's own hash
 print(json.dumps({"hashes": len(checks), "distinct": len(set(checks)), "written": len(calls) - len(checks),
+                  "parses": len(parses), "parsed": len(set(parses)),
                   "seconds": seconds, "module": store.__file__}))
 """
 
@@ -59,6 +63,8 @@ def main() -> None:
     print(f"omnidex {' '.join(command)}  (store: {runs[0]['module']})")
     print(f"parts checked {parts}, hashes of parts {hashes} ({max(hashes) / max(parts, 1):.2f} per part; "
           f"{runs[0]['written']} more by the writer for the parts it wrote)")
+    if runs[0]["parses"]:
+        print(f"parts without a recorded sum {runs[0]['parsed']}, parsed through {runs[0]['parses']} times")
     secs = [r["seconds"] for r in runs]
     print(f"wall {statistics.median(secs):.3f} s median of {len(secs)} (min {min(secs):.3f}, max {max(secs):.3f})")
 

@@ -20,11 +20,12 @@ job regenerates them. Tables named ``<base>.<qualifier>`` (``validation.mujoco.f
 rows in the base tables: a corrupt part of a base table (``grasps``) sets aside the unit's parts in every table,
 one of a derived table only itself.
 
-A process hashes each part at most once while it is unchanged: the sha256 of a part is remembered by its path,
-inode, size, mtime and ctime (``_part_sha256``), so the checks of one command (``omnidex validate`` checks the whole
-dataset, reads each unit and summarises the tables) do not hash a part again. Any write changes the part's mtime
-and ctime; a part modified less than ``_RACY_NS`` before it was hashed is not remembered (a rewrite within the same
-timestamp tick could keep them), so it is hashed again on its next check.
+A process hashes each part at most once while it is unchanged (and parses a part without a recorded sum once): the
+sha256 of a part is remembered by its path, inode, size, mtime and ctime (``_UnchangedFileMemo``), so the checks of
+one command (``omnidex validate`` checks the whole dataset, reads each unit and summarises the tables) do not hash
+a part again. Any write changes the part's mtime and ctime; a part modified less than ``_RACY_NS`` before it was
+hashed is not remembered (a rewrite within the same timestamp tick could keep them), so it is hashed again on its
+next check.
 """
 
 from __future__ import annotations
@@ -109,30 +110,52 @@ def _file_sum(path: Path) -> tuple[int, str]:
     return size, h.hexdigest()
 
 
-#: A part whose mtime is less than this before the moment it was hashed is not remembered (hashed again next time):
-#: file systems stamp times in ticks (a kernel's clock tick; 1-2 s on FAT, HFS+, ext3), and a same-size rewrite in
-#: the tick it was hashed in could keep its mtime and ctime.
+#: A part whose mtime is less than this before the moment it was checked is not remembered (checked again next
+#: time): file systems stamp times in ticks (a kernel's clock tick; 1-2 s on FAT, HFS+, ext3), and a same-size
+#: rewrite in the tick it was checked in could keep its mtime and ctime.
 _RACY_NS = 2_000_000_000
-_SHA_MEMO_MAX = 200_000
-_sha_memo: dict[tuple[str, int, int, int, int, int], str] = {}
-_sha_memo_lock = threading.Lock()
+
+
+class _UnchangedFileMemo:
+    """What this process learnt about a file (its sha256; that it parses), kept while the file keeps its path,
+    inode, size, mtime and ctime; nothing is kept about a file modified less than ``_RACY_NS`` before."""
+
+    def __init__(self, max_entries: int = 200_000):
+        self._facts: dict[tuple[str, int, int, int, int, int], Any] = {}
+        self._lock = threading.Lock()
+        self._max = max_entries
+
+    @staticmethod
+    def _key(path: Path, st: os.stat_result) -> tuple[str, int, int, int, int, int]:
+        return (str(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+
+    def get(self, path: Path, st: os.stat_result) -> Any:
+        with self._lock:
+            return self._facts.get(self._key(path, st))
+
+    def put(self, path: Path, st: os.stat_result, started_ns: int, fact: Any) -> None:
+        """Keep ``fact``, learnt from a look at the file that began at ``started_ns`` (``time.time_ns()``)."""
+        if st.st_mtime_ns >= started_ns - _RACY_NS:
+            return
+        with self._lock:
+            if len(self._facts) >= self._max:
+                self._facts.clear()
+            self._facts[self._key(path, st)] = fact
+
+
+_sha256s = _UnchangedFileMemo()
+_parsed = _UnchangedFileMemo()
 
 
 def _part_sha256(path: Path, st: os.stat_result) -> str:
-    """The sha256 of the part ``path`` whose ``os.stat`` is ``st``: hashed once per process while the file keeps
-    its inode, size, mtime and ctime (``_RACY_NS``)."""
-    key = (str(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
-    with _sha_memo_lock:
-        hit = _sha_memo.get(key)
-    if hit is not None:
-        return hit
-    started = time.time_ns()
-    size, digest = _file_sum(path)
-    if size == st.st_size and st.st_mtime_ns < started - _RACY_NS:
-        with _sha_memo_lock:
-            if len(_sha_memo) >= _SHA_MEMO_MAX:
-                _sha_memo.clear()
-            _sha_memo[key] = digest
+    """The sha256 of the part ``path`` whose ``os.stat`` is ``st``, hashed once per process while it is
+    unchanged."""
+    digest = _sha256s.get(path, st)
+    if digest is None:
+        started = time.time_ns()
+        size, digest = _file_sum(path)
+        if size == st.st_size:
+            _sha256s.put(path, st, started, digest)
     return digest
 
 
@@ -341,10 +364,14 @@ class DatasetStore:
             if full and _part_sha256(path, st) != want["sha256"]:
                 return "its sha256 differs from the one recorded when it was written (overwritten or damaged)"
             return None
+        if _parsed.get(path, st):
+            return None
+        started = time.time_ns()
         try:
             pq.read_table(path)
         except Exception as exc:  # noqa: BLE001 - pyarrow raises several kinds for a damaged file
             return f"not a readable Parquet file ({type(exc).__name__}: {' '.join(str(exc).split())})"
+        _parsed.put(path, st, started, True)
         return None
 
     def check(self, tables: Iterable[str] | None = None, *, record: bool = False) -> list[BadPart]:

@@ -118,6 +118,27 @@ def test_a_part_rewritten_after_it_was_hashed_is_found(tmp_path, monkeypatch):
     assert {b.path for b in store.check()} == {part, other}
 
 
+def test_a_part_without_a_sum_is_parsed_once_and_a_rewrite_is_found(tmp_path, monkeypatch):
+    import omnidex_core.dataset.store as store_module
+
+    store = _store(tmp_path)  # written before sums existed
+    for t in store.tables():
+        for p in (store.table_dir(t) / "_sums").iterdir():
+            p.unlink()
+    _age(store)
+    parsed = []
+    real = store_module.pq.read_table
+    monkeypatch.setattr(store_module.pq, "read_table",
+                        lambda path, **kw: (kw or parsed.append(Path(path).name), real(path, **kw))[1])
+    assert store.check() == [] and store.check() == []
+    assert DatasetStore.open(store.root).read("grasps").num_rows == 2
+    assert sorted(parsed) == ["a.parquet", "a.parquet", "b.parquet", "b.parquet"]  # the check's parse, once each
+    part = store.unit_path("grasps", "a")
+    part.write_bytes(b"x" * part.stat().st_size)
+    (bad,) = store.check()
+    assert bad.path == part and "not a readable Parquet file" in bad.reason
+
+
 def test_a_fresh_part_rewritten_in_the_same_moment_is_found(tmp_path):
     store = _store(tmp_path)  # just written: its mtime may not change on a rewrite within the same tick
     assert store.check() == []
