@@ -3,7 +3,8 @@
 (``omnidex_core.dataset.store._file_sum``). Prints the parts it checked, the hashes of them (and per part; the
 writer's hash of a part it writes is counted apart), how often it parsed the parts that have no recorded sum, and
 the command's wall time (in process, after imports; median of the repeats). On an already validated dataset
-``validate`` only checks and summarises it and writes nothing, so repeats are alike; a command that writes (``validate COPY --protocol gravity6`` on a copy) takes ``--repeat 1``.
+``validate`` only checks and summarises it and writes nothing, so repeats are alike; a command that writes
+(``validate COPY --protocol gravity6`` on a copy) takes ``--repeat 1``.
 
     python benchmarks/diagnostics/bench_dataset_hashing.py DATASET [--repeat 5] [-- dataset check DATASET --dry-run]
 """
