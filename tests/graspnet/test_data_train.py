@@ -54,6 +54,41 @@ def test_data_opens_each_source_dataset_once(tmp_path, tiny_dataset, tiny_data, 
     assert all(np.array_equal(a.clouds[k], b.clouds[k]) for k in a.clouds)
 
 
+def _batch_row_by_row(data, df, idx, codec, g, instructions, n_points):
+    """What ``batch_tensors`` gives, read one row at a time (its draws in the order of ``idx``)."""
+    pts, texts, poses = [], [], []
+    for i in idx:
+        row = df.iloc[int(i)]
+        cl = data.clouds[row["object"]]
+        c = cl[int(torch.randint(len(cl), (1,), generator=g))]
+        if n_points is not None and n_points < len(c):
+            c = c[torch.randperm(len(c), generator=g)[:n_points].numpy()]
+        pts.append(c)
+        ins = list(row[instructions]) or list(row["instructions"])
+        texts.append(ins[int(torch.randint(len(ins), (1,), generator=g))])
+        poses.append([np.asarray(row[k], np.float64) for k in ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos")])
+    points = torch.as_tensor(np.stack(pts), dtype=torch.float32)
+    centre = points.mean(1)
+    pre, gr, sq = (torch.as_tensor(np.stack([p[k] for p in poses])) for k in range(3))
+    return codec.encode(pre, gr, sq, centre.double()).float(), points - centre[:, None], texts
+
+
+@pytest.mark.parametrize("instructions, n_points", [("instructions", None), ("heldout_instructions", 64)])
+def test_batch_tensors_are_the_rows_read_one_by_one(tiny_data, instructions, n_points):
+    from omnidex_core.graspnet.pose import PoseCodec
+    from omnidex_core.graspnet.train import batch_tensors
+    from omnidex_core.plugins import registry
+
+    data = load_data(tiny_data)
+    df = data.split("train")
+    codec = PoseCodec(registry().create("hands", "leap"))
+    idx = np.random.default_rng(1).integers(0, len(df), 9)  # repeats included
+    got = batch_tensors(data, df, idx, codec, torch.Generator().manual_seed(4), instructions, n_points)
+    want = _batch_row_by_row(data, df, idx, codec, torch.Generator().manual_seed(4), instructions, n_points)
+    assert torch.equal(got[0], want[0]) and torch.equal(got[1], want[1]) and got[2] == want[2]
+    assert got[1].shape == (9, n_points or 128, 3)
+
+
 def test_data_without_reasoning_says_so(tmp_path):
     ds = write_dataset(tmp_path / "ds", reasoning=False).root
     res = CliRunner().invoke(app, ["graspnet", "data", str(ds), "--out", str(tmp_path / "out")])
