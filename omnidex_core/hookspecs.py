@@ -68,4 +68,5 @@ def register_objects(register):
 @hookspec
 def register_commands(cli):
     """Add commands to the ``omnidex`` CLI. ``cli`` is the root ``typer.Typer``; call ``cli.command()`` or
-    ``cli.add_typer()`` on it. Called once when the CLI starts."""
+    ``cli.add_typer()`` on it. Called once per process, when the CLI first needs the plugins' commands (a command
+    name that is not a core one, or the list of commands in ``omnidex --help``; a core command loads no plugin)."""
