@@ -41,6 +41,10 @@ __all__ = ["PROBE_SPACING", "REACH_M", "finger_of_link", "touching", "touched_pa
 PROBE_SPACING = 0.0015
 #: links are measured when their bounding sphere comes this near the object (m); C lists links within it
 REACH_M = 0.01
+#: the samples are grouped in cubes of this size (link frame) for culling: a chunk is measured only when its
+#: bounding sphere comes within REACH_M of the object
+CHUNK_M = 0.008
+CHUNK_POINTS = 32  # at most this many samples per chunk (a fuller cube is split)
 
 _FINGER_OF: "weakref.WeakKeyDictionary[HandModel, dict[str, str]]" = weakref.WeakKeyDictionary()
 _PROBES: "weakref.WeakKeyDictionary[HandModel, _Probe]" = weakref.WeakKeyDictionary()
@@ -101,58 +105,66 @@ def contact_kinds(hand: "HandModel", state, b: int, contacts: list[tuple[str, np
 
 @dataclass(frozen=True)
 class _Probe:
-    """A hand's dense link surface samples (link frames) and each link's bounding sphere."""
+    """A hand's dense link surface samples in chunks (link frames), each chunk's link and bounding sphere."""
 
-    links: tuple[int, ...]  # link indices with collision geometry
-    points: tuple[torch.Tensor, ...]  # per link (n_l, 3), link frame
-    centre: torch.Tensor  # (len(links), 3) link frame
-    radius: torch.Tensor  # (len(links),)
+    link: torch.Tensor  # (C,) long: the link of each chunk
+    points: torch.Tensor  # (C, P, 3) link frame; a chunk smaller than P repeats its first point
+    centre: torch.Tensor  # (C, 3) link frame
+    radius: torch.Tensor  # (C,)
 
 
 def contact_probe(hand: "HandModel") -> _Probe:
     """Samples :data:`PROBE_SPACING` apart over each link's collision geometry (by area, plus its edges and
-    corners; deterministic) and the sphere around them. Made once per hand."""
+    corners; deterministic), grouped in cubes of :data:`CHUNK_M` with the sphere around each. Made once per hand."""
     if hand not in _PROBES:
         from ..hands.geometry import edge_samples, geom_trimesh, sample_surface
 
         urdf = hand.description.urdf
-        links, points = [], []
+        chunks: list[tuple[int, np.ndarray]] = []
         for li, ln in enumerate(hand.link_names):
             geoms = urdf.links[ln].collisions
             if not geoms:
                 continue
             n = max(16, math.ceil(sum(geom_trimesh(g).area for g in geoms) / PROBE_SPACING ** 2))
             p = np.concatenate([sample_surface(geoms, n, seed=li)[0], edge_samples(geoms, PROBE_SPACING)[0]])
-            links.append(li)
-            points.append(torch.as_tensor(p, dtype=hand.dtype, device=hand.device))
-        centre = torch.stack([(p.amin(0) + p.amax(0)) / 2 for p in points])
-        radius = torch.stack([(p - c).norm(dim=1).max() for p, c in zip(points, centre)])
-        _PROBES[hand] = _Probe(tuple(links), tuple(points), centre, radius)
+            cell = np.floor(p / CHUNK_M).astype(np.int64)
+            _, inv = np.unique(cell, axis=0, return_inverse=True)
+            for cc in range(inv.max() + 1):
+                q = p[inv.reshape(-1) == cc]
+                chunks += [(li, q[i:i + CHUNK_POINTS]) for i in range(0, len(q), CHUNK_POINTS)]
+        size = max(len(c) for _, c in chunks)
+        pts = np.stack([np.concatenate([c, np.repeat(c[:1], size - len(c), 0)]) for _, c in chunks])
+        centre = (pts.min(1) + pts.max(1)) / 2
+        radius = np.linalg.norm(pts - centre[:, None], axis=-1).max(1)
+        as_t = lambda a: torch.as_tensor(a, dtype=hand.dtype, device=hand.device)  # noqa: E731
+        _PROBES[hand] = _Probe(torch.as_tensor([li for li, _ in chunks], device=hand.device), as_t(pts),
+                               as_t(centre), as_t(radius))
     return _PROBES[hand]
 
 
 @torch.no_grad()
 def link_distances(hand: "HandModel", asset: "ObjectAsset", state) -> tuple[np.ndarray, np.ndarray]:
     """(B, L) distance (m, negative: pressed in) of each hand link to the object's collision surface and (B, L, 3)
-    the link's point nearest it, for a hand state in the object frame. Only links whose bounding sphere reaches
-    within ``REACH_M`` of the surface are measured (the SDF is 1-Lipschitz: the others are farther); the others
-    and links without collision geometry read inf / nan."""
+    the link's point nearest it, for a hand state in the object frame. Only the chunks of samples whose bounding
+    sphere reaches within :data:`REACH_M` of the surface are measured (the SDF is 1-Lipschitz: the others are
+    farther); links with none, or without collision geometry, read inf / nan."""
     probe = contact_probe(hand)
     sdf = asset.sdf(geometry="collision")
-    T = state.link_transforms  # (B, L, 4, 4)
-    idx = torch.as_tensor(probe.links, device=T.device)
-    R, t = T[:, idx, :3, :3], T[:, idx, :3, 3]
-    centres = (R @ probe.centre[None, :, :, None])[..., 0] + t  # (B, K, 3)
+    T = state.link_transforms[:, probe.link]  # (B, C, 4, 4)
+    R, t = T[..., :3, :3], T[..., :3, 3]
+    centres = (R @ probe.centre[None, :, :, None])[..., 0] + t  # (B, C, 3)
     reach = sdf.distance(centres, exact_outside=False) - probe.radius[None] - sdf.voxel  # lower bounds
+    b, c = torch.nonzero(reach < REACH_M, as_tuple=True)
     B, L = T.shape[0], len(hand.link_names)
     dist = np.full((B, L), np.inf)
     point = np.full((B, L, 3), np.nan)
-    for k, li in enumerate(probe.links):
-        bs = torch.nonzero(reach[:, k] < REACH_M)[:, 0]
-        if not len(bs):
-            continue
-        pts = probe.points[k][None] @ R[bs, k].transpose(1, 2) + t[bs, k][:, None]  # (b, n_l, 3)
-        m, a = sdf.distance(pts, exact_outside=False).min(1)
-        dist[bs.cpu().numpy(), li] = m.cpu().numpy()
-        point[bs.cpu().numpy(), li] = pts[torch.arange(len(bs)), a].cpu().numpy()
+    if not len(b):
+        return dist, point
+    pts = probe.points[c] @ R[b, c].transpose(1, 2) + t[b, c][:, None]  # (S, P, 3)
+    m, a = sdf.distance(pts, exact_outside=False).min(1)
+    key = b * L + probe.link[c]  # (grasp, link) of each measured chunk
+    best = torch.full((B * L,), float("inf"), dtype=m.dtype, device=m.device).scatter_reduce(0, key, m, "amin")
+    win = torch.nonzero(m == best[key])[:, 0]  # the nearest chunk of each (grasp, link)
+    dist.reshape(-1)[key[win].cpu().numpy()] = m[win].cpu().numpy()
+    point.reshape(-1, 3)[key[win].cpu().numpy()] = pts[win, a[win]].cpu().numpy()
     return dist, point
