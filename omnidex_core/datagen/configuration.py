@@ -222,7 +222,10 @@ def feasible_parts(grasp_type: "GraspType | int | str", asset: "ObjectAsset", ha
 
 
 def _choose_part(t: "GraspType", asset: "ObjectAsset", rng: np.random.Generator, hand: "HandModel | None",
-                 part: str | None) -> str:
+                 part: str | None, require_fit: bool = True) -> str:
+    if part is not None and not require_fit:
+        asset.part_index(part)  # raises ObjectError listing the parts
+        return part
     checks = part_compatibility(t, asset, hand)
     if part is not None:
         asset.part_index(part)  # raises ObjectError listing the parts
@@ -533,9 +536,10 @@ def _hand_reach(hand: "HandModel", t: "GraspType") -> float:
 
 
 def f_config(grasp_type: "GraspType | int | str", hand: "HandModel", asset: "ObjectAsset",
-             rng: np.random.Generator, part: str | None = None) -> GraspConfiguration:
+             rng: np.random.Generator, part: str | None = None, require_fit: bool = True) -> GraspConfiguration:
     """Sample a grasp configuration G for ``grasp_type`` on ``hand`` and ``asset`` (target part drawn from
-    :func:`feasible_parts` unless ``part`` is given).
+    :func:`feasible_parts` unless ``part`` is given; a given part must suit the type unless ``require_fit`` is
+    False: an instruction that names type and part is taken at its word).
 
     Raises ``DataGenError`` when the type is infeasible on the hand and ``NoSuitablePartError`` when no part of
     the object suits it. ``extra`` carries: vf1, vf2, vf3 (hand digits), separation_m (lo, hi) for the
@@ -543,7 +547,7 @@ def f_config(grasp_type: "GraspType | int | str", hand: "HandModel", asset: "Obj
     sampler opens towards instead of ``open``: Adduction Grip spreads the two fingers apart)."""
     t = _grasp_type(grasp_type)
     s = _structure(t, hand)
-    chosen = _choose_part(t, asset, rng, hand, part)
+    chosen = _choose_part(t, asset, rng, hand, part, require_fit)
     m = s["mapping"]
     extra = {"vf1": tuple(m.vf1), "vf2": tuple(m.vf2), "vf3": tuple(m.vf3),
              "separation_m": separation_window(t, hand),

@@ -138,8 +138,9 @@ def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
                   seed: int = 0, optim: dict | None = None, states: dict | None = None) -> DecodedGrasps:
     """The samples ``grasps`` refined by DataGen's optimiser for ``steps`` steps and their pregrasp and squeeze
     derived by DataGen (module docstring). ``grasp_type`` / ``part``: the instructed ones (None: each sample's
-    own, its realised type by the Reasoner's classifier and its affordance vote). Samples whose type the hand
-    cannot do, or whose part does not suit the type, are returned unchanged. ``optim`` / ``states``: DataGen settings over the hand's
+    own, its realised type by the Reasoner's classifier and its affordance vote). The named part is taken even
+    where DataGen's sampler would not pick it for the type (its size window); samples whose type the hand cannot
+    do are returned unchanged. ``optim`` / ``states``: DataGen settings over the hand's
     (``datagen.hand_settings``)."""
     from ..datagen.configuration import f_config
     from ..datagen.hand_settings import optim_config, states_config
@@ -170,7 +171,7 @@ def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
         if t is None:
             continue
         try:
-            config = f_config(t, hand, asset, np.random.default_rng(seed), part=p)
+            config = f_config(t, hand, asset, np.random.default_rng(seed), part=p, require_fit=False)
         except OmniDexError:  # infeasible type on this hand, or no part suits it: left as sampled
             continue
         rows = torch.as_tensor(idx)

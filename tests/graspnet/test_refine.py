@@ -96,3 +96,15 @@ def test_a_type_the_hand_cannot_do_leaves_the_samples_unchanged(penetrating_samp
     hand, asset, raw = penetrating_samples
     out = optimise_from(hand, asset, raw, grasp_type="prismatic 4 finger", part="body", steps=5)  # 4 fingers + thumb
     assert torch.equal(out.grasp, raw.grasp)
+
+
+def test_an_instructed_part_is_taken_outside_the_samplers_size_window():
+    from omnidex_core.datagen.configuration import NoSuitablePartError, f_config
+    from omnidex_core.plugins import registry
+
+    hand = registry().create("hands", "leap")
+    mug = _asset("mug_001")
+    with pytest.raises(NoSuitablePartError):  # DataGen would not plan a Power Sphere on this mug's body
+        f_config(11, hand, mug, np.random.default_rng(0), part="body")
+    cfg = f_config(11, hand, mug, np.random.default_rng(0), part="body", require_fit=False)
+    assert (cfg.feix_id, cfg.part) == (11, "body")
