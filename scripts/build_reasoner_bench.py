@@ -5,11 +5,14 @@
         --types all --per-type 2 --out /tmp/reasoner-data/leap
     .venv/bin/omnidex generate --hand dlr_hit2 --objects cup_000,bowl_000,screwdriver_000,pan_000,kettle_000,spatula_000 \\
         --types all --per-type 1 --out /tmp/reasoner-data/dlr
-    .venv/bin/python scripts/build_reasoner_bench.py /tmp/reasoner-data/leap /tmp/reasoner-data/dlr
+    .venv/bin/omnidex generate --hand leap --objects marker_000,teapot_000,spray_bottle_000,bowl_001 \\
+        --types all --per-type 1 --seed 3 --out /tmp/reasoner-data/leap2
+    .venv/bin/python scripts/build_reasoner_bench.py /tmp/reasoner-data/leap /tmp/reasoner-data/dlr /tmp/reasoner-data/leap2
 
 Every grasp is closed in MuJoCo (the fc protocol's squeeze) and labelled from what it realised by the knowledge
-base's written definitions (omnidex_core.reasoner.labeller); grasps that end with fewer than two hand links on
-the object (the closing lost it) are left out, and no label type keeps more than --cap grasps. The generator's
+base's written definitions (omnidex_core.reasoner.labeller; the part touched: contacts.touched_part); grasps that
+end with fewer than two hand links on the object (the closing lost it) are left out, and no label type keeps more
+than --cap grasps. The generator's
 intended type is stored as a hint (``intended_*``), never as the label. Labels a person gave from renders
 (``human``, labeller "developer, from renders") are kept from the existing file for the same ``id``.
 """
