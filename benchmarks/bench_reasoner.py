@@ -6,7 +6,8 @@ backend takes no images) and the paper's accuracies against the issue's targets.
     python benchmarks/bench_reasoner.py --ablate   # every row of the paper's table
     python benchmarks/bench_reasoner.py --smoke    # 12 grasps (seconds; the figures meaningless)
 
-The accuracies are the same as ``omnidex reason bench`` prints; this script adds the time of the inputs.
+The accuracies are the same as ``omnidex reason bench`` prints, with the default chain's figures on the set's dev
+and test halves; this script adds the time of the inputs.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     torch.set_num_threads(1)
     from rich.console import Console
 
-    from omnidex_core.reasoner.bench import bench_inputs, format_bench, load_bench, run_bench
+    from omnidex_core.reasoner.bench import bench_inputs, format_bench, format_splits, load_bench, run_bench
 
     rows = load_bench()
     if args.smoke:
@@ -48,6 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     result = run_bench("offline", rows=rows, inputs=inputs, ablate=args.ablate)
     Console(width=140).print(format_bench(result))
     main_row = next(r for r in result if r.name == "multi + CoT + RAG")
+    print(format_splits(main_row))  # the dev half (tuned on) and the test half (never)
     total = ms_inputs + main_row.ms_per_grasp
     print(f"{len(rows)} grasps: inputs {ms_inputs:.1f} ms/grasp + agents {main_row.ms_per_grasp:.1f} ms/grasp = "
           f"{total:.1f} ms/grasp on one core (target <= {MS_TARGET:g} ms)")
