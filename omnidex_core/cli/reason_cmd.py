@@ -5,7 +5,7 @@ benchmark table.
                        [--no-fingers] [--no-contact] [--no-affordance] [--cot/--no-cot] [--rag/--no-rag]
                        [--workers K] [--limit N] [--table NAME] [--json]
     omnidex reason show DIR --grasp ID [--out DIR]
-    omnidex reason bench [--backend NAME] [--ablate] [--split dev|test|all] [--json]
+    omnidex reason bench [--backend NAME] [--ablate] [--split dev|test|all] [--errors FIELD] [--json]
 """
 
 from __future__ import annotations
@@ -173,6 +173,12 @@ def show(ctx: typer.Context,
         console.print(f"view: {v}")
 
 
+def _make_bench_backend(backend: str, model: Optional[str], api_base: Optional[str]):
+    from ..reasoner import make_backend
+
+    return make_backend(backend, model=model, api_base=api_base)
+
+
 @reason_app.command("bench")
 def bench(backend: str = typer.Option("offline", "--backend"),
           model: Optional[str] = typer.Option(None, "--model"),
@@ -181,13 +187,37 @@ def bench(backend: str = typer.Option("offline", "--backend"),
           set_: Optional[Path] = typer.Option(None, "--set", help="Labelled set (default: the packaged one)."),
           split: str = typer.Option("all", "--split", help="Half of the set, split by object: dev (tune on it), "
                                     "test (report it) or all; each row also carries both halves' figures."),
+          errors: Optional[str] = typer.Option(None, "--errors", help="Instead of the table: the grasps the default "
+                                               "chain gets wrong on coarse, fine, contact or func, with what decided "
+                                               "each (study them on --split dev)."),
           json_: bool = typer.Option(False, "--json")):
     """The paper's reasoner table on the labelled set (95 % Wilson intervals), with its dev and test halves."""
-    from ..reasoner.bench import format_bench, format_splits, human_agreement, load_bench, run_bench, select_split
+    from ..reasoner.bench import (ERROR_FIELDS, bench_errors, format_bench, format_splits, human_agreement, load_bench,
+                                  run_bench, select_split)
 
     rows = load_bench(set_)
     scored = select_split(rows, split)  # a bad --split is one line before any work
-    result = run_bench(backend, ablate=ablate, rows=rows, model=model, api_base=api_base, split=split)
+    if errors is not None:
+        if errors not in ERROR_FIELDS:
+            raise ReasonerError(f"--errors {errors!r}: must be one of {', '.join(ERROR_FIELDS)}")
+        wrong = bench_errors(errors, _make_bench_backend(backend, model, api_base), rows=rows, split=split)
+        if json_:
+            print_json({"schema": 1, "split": split, "grasps": len(scored), "field": errors, "errors": wrong})
+            return
+        console.print(f"{len(wrong)} of {len(scored)} grasps wrong on {errors} ({split})", highlight=False)
+        for w in wrong:
+            i, lab = w["inputs"], w["labeller"]
+            console.print(f"[bold]{w['id']}[/] ({w['split']}): label {w['label']}, answer {w['answer']}"
+                          + (f"; error: {w['error']}" if w["error"] else ""), highlight=False)
+            console.print(f"  labeller: links {', '.join(lab['links'])}; part {lab['part']}; type {lab['type']}"
+                          f" (violated: {', '.join(lab['violated']) or 'none'})", highlight=False)
+            console.print("  C: " + ", ".join(f"{k} {v + 0.0:g} mm" for k, v in i["distance_mm"].items())
+                          + f"; in contact {', '.join(i['links']) or 'none'}; parts {i['link_parts']}; a* "
+                          f"{i['vote_part'] or '-'}", highlight=False)
+            console.print(f"  answer: type {w['answer_type']}, part {w['answer_part']}; {w['reasoning']}",
+                          highlight=False)
+        return
+    result = run_bench(_make_bench_backend(backend, model, api_base), ablate=ablate, rows=rows, split=split)
     agree = human_agreement(scored)
     if json_:
         print_json({"schema": 1, "split": split, "grasps": len(scored),

@@ -37,7 +37,7 @@ from .kb import clear_query_cache
 from .pipeline import Reasoner, ReasonOptions
 
 __all__ = ["BENCH_FILE", "SPLITS", "split_of", "select_split", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow",
-           "run_bench", "format_bench", "wilson", "human_agreement"]
+           "run_bench", "format_bench", "wilson", "human_agreement", "ERROR_FIELDS", "bench_errors"]
 
 BENCH_FILE = "bench_labels.jsonl"
 
@@ -268,4 +268,49 @@ def human_agreement(rows: list[dict[str, Any]]) -> dict[str, Any]:
         k = sum(bool(fn(r)) for r in hs)
         lo, hi = wilson(k, len(hs))
         out[key] = {"value": k / len(hs), "lo": lo, "hi": hi}
+    return out
+
+
+#: What ``bench_errors`` compares: field -> (the label's value, the answer's value) of a grasp.
+ERROR_FIELDS: dict[str, Any] = {
+    "coarse": lambda r, p: (r["coarse"], p.coarse),
+    "fine": lambda r, p: (r["feix_id"], p.feix_id),
+    "contact": lambda r, p: (sorted(r["contact_fingers"]), sorted(p.contact_fingers)),
+    "func": lambda r, p: (r["affordance"], p.affordance),
+}
+
+
+def bench_errors(field: str, backend: str | ReasoningBackend = "offline", *, rows=None, split: str = "all",
+                 inputs=None) -> list[dict[str, Any]]:
+    """The grasps the default chain gets wrong on one field (``ERROR_FIELDS``), each with what decided it: the
+    label and the answer, what C showed (links in contact with their distances, the parts at their contact points)
+    against what the labeller read from the simulator, and the taxonomy agent's reasoning. For studying confusions
+    on the dev half."""
+    from .dataset import make_backend
+
+    if field not in ERROR_FIELDS:
+        raise ReasonerError(f"--errors {field!r}: must be one of {', '.join(ERROR_FIELDS)}")
+    rows = rows if rows is not None else load_bench()
+    keep = {id(r) for r in select_split(rows, split)}
+    idx = [i for i, r in enumerate(rows) if id(r) in keep]
+    rows = [rows[i] for i in idx]
+    inputs = [inputs[i] for i in idx] if inputs is not None else bench_inputs(rows)
+    be = backend if isinstance(backend, ReasoningBackend) else make_backend(backend)
+    reasoner = Reasoner(be, ABLATIONS[DEFAULT_ROW])
+    out = []
+    for r, x in zip(rows, inputs):
+        p = reasoner.reason(x)
+        label, answer = ERROR_FIELDS[field](r, p)
+        if p.error is None and label == answer:
+            continue
+        c = x.contact
+        out.append({"id": r["id"], "split": split_of(r["object"]), "label": label, "answer": answer,
+                    "error": p.error, "labeller": {"links": r["contact_links"], "part": r["part"],
+                                                   "type": f"{r['feix_id']} {r.get('feix_name', '')}".strip(),
+                                                   "violated": r.get("violated", [])},
+                    "inputs": {"links": c.links, "distance_mm": c.link_distance_mm, "link_parts": c.link_parts,
+                               "vote_part": c.vote_part, "palm_contact": c.palm_contact, "roles": c.roles,
+                               "flexion": x.hand.flexion, "thumb_abducted": x.hand.thumb_abducted},
+                    "answer_type": f"{p.feix_id} {p.feix_name}", "answer_part": p.part,
+                    "reasoning": p.chain.get("taxonomy", {}).get("reasoning", "")})
     return out

@@ -89,6 +89,7 @@ def test_cli_reason_writes_and_reports(small_dataset):
     (["reason", "show", "{ds}", "--grasp", "no/such"], "--grasp"),
     (["reason", "bench", "--set", "{missing}"], "--set"),
     (["reason", "bench", "--split", "train"], "--split"),
+    (["reason", "bench", "--errors", "shape"], "--errors"),
 ])
 def test_cli_bad_input_is_one_line_and_exit_2(small_dataset, tmp_path, args, needle):
     args = [a.format(ds=small_dataset, missing=tmp_path / "missing") for a in args]
@@ -148,3 +149,21 @@ def test_cli_bench_reports_the_split_and_both_halves(tmp_path):
     doc = json.loads(res.stdout)
     assert doc["grasps"] == 3 and doc["rows"][0]["acc_fine"]["n"] == 3 and list(doc["rows"][0]["by_split"]) == \
         [split_of("box_000")]
+
+
+def test_cli_bench_errors_lists_the_wrong_grasps_with_what_decided(tmp_path):
+    from omnidex_core.reasoner.bench import load_bench
+
+    rows = [r for r in load_bench() if r["object"] == "box_000"][:4]
+    flip = {"power": "precision", "precision": "intermediate", "intermediate": "power"}
+    rows[1] = {**rows[1], "coarse": flip[rows[1]["coarse"]]}  # a label the chain cannot match
+    sub = tmp_path / "set.jsonl"
+    sub.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    res = runner.invoke(app, ["reason", "bench", "--set", str(sub), "--errors", "coarse", "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    wrong = {w["id"]: w for w in doc["errors"]}
+    assert doc["field"] == "coarse" and rows[1]["id"] in wrong and all(w["label"] != w["answer"] for w in wrong.values())
+    w = wrong[rows[1]["id"]]
+    assert w["label"] == rows[1]["coarse"] and w["labeller"]["links"] == rows[1]["contact_links"]
+    assert set(w["inputs"]["links"]) <= set(w["inputs"]["distance_mm"]) and w["reasoning"]
