@@ -74,22 +74,23 @@ def batch_tensors(data: GraspNetData, df, idx: np.ndarray, codec: PoseCodec, g: 
                   instructions: str = "instructions", n_points: int | None = None
                   ) -> tuple[torch.Tensor, torch.Tensor, list[str]]:
     """Rows ``idx`` of ``df`` -> clean poses (B, dim), centred clouds (B, N, 3) and one instruction each, the
-    cloud and instruction drawn with ``g``."""
-    pts, texts, pre, gr, sq = [], [], [], [], []
-    for i in idx:
-        row = df.iloc[int(i)]
-        cl = data.clouds[row["object"]]
+    cloud and instruction drawn with ``g`` (row by row, in the order of ``idx``)."""
+    idx = np.asarray(idx, dtype=np.int64)
+    objects = df["object"].to_numpy()[idx]
+    asked, default = df[instructions].to_numpy()[idx], df["instructions"].to_numpy()[idx]
+    pts, texts = [], []
+    for obj, ins, base in zip(objects, asked, default):
+        cl = data.clouds[obj]
         c = cl[int(torch.randint(len(cl), (1,), generator=g))]
         if n_points is not None and n_points < len(c):
             c = c[torch.randperm(len(c), generator=g)[:n_points].numpy()]
         pts.append(c)
-        ins = list(row[instructions]) or list(row["instructions"])
+        ins = list(ins) or list(base)
         texts.append(ins[int(torch.randint(len(ins), (1,), generator=g))])
-        pre.append(row["pregrasp_qpos"]), gr.append(row["grasp_qpos"]), sq.append(row["squeeze_qpos"])
     points = torch.as_tensor(np.stack(pts), dtype=torch.float32)
     centre = points.mean(1)
-    as_t = lambda x: torch.as_tensor(np.stack([np.asarray(v, np.float64) for v in x]))  # noqa: E731
-    x0 = codec.encode(as_t(pre), as_t(gr), as_t(sq), centre.double()).float()
+    pose = lambda col: torch.as_tensor(np.stack(df[col].to_numpy()[idx]).astype(np.float64))  # noqa: E731
+    x0 = codec.encode(pose("pregrasp_qpos"), pose("grasp_qpos"), pose("squeeze_qpos"), centre.double()).float()
     return x0, points - centre[:, None], texts
 
 
