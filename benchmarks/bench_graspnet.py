@@ -4,10 +4,13 @@ torch thread unless --threads), from the checkpoint shipped for the hand; plus t
     python benchmarks/bench_graspnet.py                     # LEAP's shipped checkpoint, DDIM and DPM-Solver++
     python benchmarks/bench_graspnet.py --checkpoint ck.pt --batch 64 --steps 10 --repeats 5
     python benchmarks/bench_graspnet.py --smoke             # a tiny untrained model, one batch of 4
+    python benchmarks/bench_graspnet.py --refine 300 --refine-n 16   # also: refinement seconds per grasp
 
 The time per grasp is the wall time of ``infer.generate`` (encode the cloud and the instruction once, sample the
 batch with classifier-free guidance: 2 x batch rows per step, decode the poses) over the batch size, best of
-``--repeats`` after one warm-up. Target (the GraspNet issue): <= 20 ms per grasp.
+``--repeats`` after one warm-up. Target (the GraspNet issue): <= 20 ms per grasp. Refinement (``infer.refine``:
+DataGen's optimiser for ``--refine`` steps from ``--refine-n`` samples, then DataGen's pregrasp and squeeze) is
+timed once on the same cloud and reported, without a target.
 """
 
 from __future__ import annotations
@@ -31,6 +34,8 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--object", default="mug_000")
+    ap.add_argument("--refine", type=int, default=300, help="refinement steps timed (0: skip)")
+    ap.add_argument("--refine-n", type=int, default=16, help="samples refined in one call")
     add_suite_args(ap)
     args = ap.parse_args()
     os.environ.setdefault("OMP_NUM_THREADS", str(args.threads))
@@ -39,7 +44,7 @@ def main() -> int:
     torch.set_num_threads(args.threads)
     from omnidex_core.graspnet import default_checkpoint
     from omnidex_core.graspnet.encoders import point_encoder
-    from omnidex_core.graspnet.infer import generate, object_cloud
+    from omnidex_core.graspnet.infer import generate, object_cloud, refine
     from omnidex_core.graspnet.model import GraspDiffusion, ModelConfig
     from omnidex_core.graspnet.pose import PoseCodec
     from omnidex_core.graspnet.train import load_checkpoint
@@ -51,12 +56,14 @@ def main() -> int:
         codec = PoseCodec(hand)
         model = GraspDiffusion(ModelConfig(hand=hand.name, pose_dim=codec.dim, d_model=32, layers=1)).eval()
         args.batch, args.repeats, source = 4, 1, "untrained (smoke)"
+        args.refine, args.refine_n = min(args.refine, 3), min(args.refine_n, 2)
     else:
         ck = args.checkpoint or default_checkpoint(hand.name)
         model, codec, _ = load_checkpoint(ck, hand=hand.name)
         source = str(ck)
     n_params = sum(p.numel() for p in model.parameters())
-    cloud = object_cloud(find_object(args.object), seed=0)
+    asset = find_object(args.object)
+    cloud = object_cloud(asset, seed=0)
     text = f"pinch the {args.object.split('_')[0]}'s handle with thumb and index finger"
     print(f"checkpoint {source}: {n_params / 1e6:.2f} M parameters, point encoder {model.cfg.point_encoder}; "
           f"{args.threads} thread(s); batch {args.batch}, {args.steps} steps, guidance on")
@@ -83,6 +90,13 @@ def main() -> int:
             enc(x)
         print(f"  encoder {name:9s} {1000 * (time.perf_counter() - t0) / 16:6.2f} ms per {len(cloud)}-point cloud "
               "(batch 16)")
+    if args.refine > 0:
+        grasps = generate(model, codec, cloud, text, args.refine_n, steps=args.steps)
+        t0 = time.perf_counter()
+        refine(hand, grasps, cloud=cloud, asset=asset, text=text, steps=args.refine)
+        sec = (time.perf_counter() - t0) / args.refine_n
+        print(f"  refine {args.refine} steps: {sec:.2f} s per grasp ({args.refine_n} samples in one call)")
+        figures.append(Figure("graspnet", f"refine {args.refine} steps: s / grasp", f"{sec:.2f}"))
     write_figures(args, figures)
     return 0
 

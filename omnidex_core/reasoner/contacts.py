@@ -33,7 +33,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
     from ..objects.asset import ObjectAsset
 
-__all__ = ["PROBE_SPACING", "REACH_M", "finger_of_link", "touching", "touched_part", "contact_kinds", "contact_probe", "link_distances"]
+__all__ = ["PROBE_SPACING", "REACH_M", "finger_of_link", "touching", "touched_part", "contact_kinds", "contact_probe",
+           "link_distances"]
 
 #: Spacing of the surface samples a link's distance is measured at (m): under the 2 mm contact margin, so that
 #: where a link face lies within the margin of the object some sample does too (a curved link on a flat face
