@@ -8,9 +8,8 @@ Core command groups live one per module in this package and are attached here; p
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
-import click
 import typer
 import typer.main
 
@@ -28,6 +27,9 @@ from . import report_cmd
 from . import graspnet_cmd, grasp_cmd
 from . import reason_cmd
 from .job_settings import JOB_COMMANDS, job_default_map
+
+if TYPE_CHECKING:  # pragma: no cover - typer carries its own click: no click import at run time
+    from typer.core import TyperCommand, TyperGroup
 
 
 def _hide_flag_types() -> None:
@@ -124,10 +126,10 @@ graspnet_cmd.attach(app)
 grasp_cmd.attach(app)
 reason_cmd.attach(app)
 
-_plugin_commands: dict[str, click.Command] | None = None
+_plugin_commands: dict[str, TyperCommand | TyperGroup] | None = None
 
 
-def load_plugin_commands(group: click.Group) -> None:
+def load_plugin_commands(group: TyperGroup) -> None:
     """Let plugins add commands (``register_commands`` hook, run once per process on ``app``) and put them on
     ``group``, a root group built from ``app``; a failing plugin is reported (``omnidex plugins``), not fatal."""
     global _plugin_commands
