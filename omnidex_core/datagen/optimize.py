@@ -39,7 +39,7 @@ from .settings import OptimConfig
 from .types import InitialPoses, OptimResult
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..hands import HandModel
+    from ..hands import HandModel, HandState
     from ..objects.asset import ObjectAsset
     from ..objects.sdf import SDFGrid
 

@@ -33,7 +33,7 @@ from .types import GraspBatch, OptimResult
 from .wrench import cone_balanced_forces
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..hands import HandModel
+    from ..hands import HandModel, HandState
     from ..objects.asset import ObjectAsset
 
 __all__ = ["StatesConfig", "derive_states", "rotmat_to_quat_wxyz", "quat_wxyz_to_rotmat", "to_qpos",

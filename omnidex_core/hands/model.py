@@ -385,7 +385,7 @@ class HandModel:
     def self_contact_candidates(self, state: HandState, k: int = 128) -> torch.Tensor:
         """(B, k) indices of the surface samples nearest the self-collision spheres of a link they may touch
         (:attr:`link_pairs`): the candidates :meth:`surface_self_penetration` measures exactly."""
-        pts, plink = state.surface_points, state.surface_link
+        pts = state.surface_points
         if pts is None:
             raise ValueError("self_contact_candidates needs hand.forward(..., with_surface=True)")
         proxy = (torch.cdist(pts.detach(), state.sphere_centers.detach()) - state.sphere_radii
