@@ -4,7 +4,7 @@ torch thread unless --threads), from the checkpoint shipped for the hand; plus t
     python benchmarks/bench_graspnet.py                     # LEAP's shipped checkpoint, DDIM and DPM-Solver++
     python benchmarks/bench_graspnet.py --checkpoint ck.pt --batch 64 --steps 10 --repeats 5
     python benchmarks/bench_graspnet.py --smoke             # a tiny untrained model, one batch of 4
-    python benchmarks/bench_graspnet.py --refine 300 --refine-n 16   # also: refinement seconds per grasp
+    python benchmarks/bench_graspnet.py --refine 600 --refine-n 16   # refinement seconds per grasp (the default)
 
 The time per grasp is the wall time of ``infer.generate`` (encode the cloud and the instruction once, sample the
 batch with classifier-free guidance: 2 x batch rows per step, decode the poses) over the batch size, best of
@@ -34,7 +34,7 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--object", default="mug_000")
-    ap.add_argument("--refine", type=int, default=300, help="refinement steps timed (0: skip)")
+    ap.add_argument("--refine", type=int, default=None, help="refinement steps timed (default: graspnet.REFINE_STEPS; 0: skip)")
     ap.add_argument("--refine-n", type=int, default=16, help="samples refined in one call")
     add_suite_args(ap)
     args = ap.parse_args()
@@ -42,7 +42,7 @@ def main() -> int:
     import torch
 
     torch.set_num_threads(args.threads)
-    from omnidex_core.graspnet import default_checkpoint
+    from omnidex_core.graspnet import REFINE_STEPS, default_checkpoint
     from omnidex_core.graspnet.encoders import point_encoder
     from omnidex_core.graspnet.infer import generate, object_cloud, refine
     from omnidex_core.graspnet.model import GraspDiffusion, ModelConfig
@@ -52,6 +52,7 @@ def main() -> int:
     from omnidex_core.plugins import registry
 
     hand = registry().create("hands", args.hand)
+    args.refine = REFINE_STEPS if args.refine is None else args.refine
     if args.smoke:
         codec = PoseCodec(hand)
         model = GraspDiffusion(ModelConfig(hand=hand.name, pose_dim=codec.dim, d_model=32, layers=1)).eval()

@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
+from ..graspnet import REFINE_STEPS
 from ._common import UsageError, check_output_file, console, print_json
 
 
@@ -34,7 +35,7 @@ def attach(app: typer.Typer) -> None:
         text: Optional[str] = typer.Option(None, "--text", help="The instruction, e.g. \"pinch the mug's handle "
                                            "with thumb and index finger\"."),
         n: int = typer.Option(16, "--n", min=1, max=1024, help="Grasps to generate."),
-        refine: int = typer.Option(300, "--refine", min=0, max=1000, help="Steps of DataGen's optimiser from "
+        refine: int = typer.Option(REFINE_STEPS, "--refine", min=0, max=2000, help="Steps of DataGen's optimiser from "
                                    "the samples, under the type and part the text names; then DataGen's pregrasp "
                                    "and squeeze (with --points: energy steps on the points). 0: none."),
         validate: bool = typer.Option(False, "--validate", help="Run the fc protocol in the simulator."),

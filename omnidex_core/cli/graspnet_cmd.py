@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+from ..graspnet import REFINE_STEPS
 from ._common import UsageError, check_output_dir, check_output_file, console, err_console, print_json
 
 DEVICES = ("cpu", "cuda")
@@ -148,7 +149,7 @@ def attach(app: typer.Typer) -> None:
                                               "(default: the data's test split)."),
         rows: int = typer.Option(40, "--rows", min=1, help="Instructions evaluated (a seeded sample)."),
         n: int = typer.Option(4, "--n", min=1, help="Grasps per instruction and method."),
-        refine: int = typer.Option(300, "--refine", min=0, help="Steps of DataGen's optimiser from each "
+        refine: int = typer.Option(REFINE_STEPS, "--refine", min=0, help="Steps of DataGen's optimiser from each "
                                    "learned method's grasps (graspnet.refine.optimise_from)."),
         methods: str = typer.Option(",".join(("graspnet", "no_text", "retrieval", "datagen")), "--methods"),
         sim: str = typer.Option("mujoco", "--sim"),

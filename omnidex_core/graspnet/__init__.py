@@ -5,7 +5,8 @@
     model.py      GraspDiffusion: diffusion transformer, cross-attention to point and text tokens
     data.py       training rows from DataGen datasets + the Reasoner's descriptions + partial point clouds
     train.py      training with EMA, checkpoints and exact resume
-    infer.py      sampling, refinement with DataGen's energies, realised semantics, validation
+    infer.py      sampling, realised semantics, validation
+    refine.py     refinement: DataGen's optimiser and states from the samples
     evaluate.py   GSR / ACC_FC / ACC_GT / ACC_FA / penetration / diversity and the baselines
 
 Heavy modules (torch, diffusers, sentence-transformers) load on first use.
@@ -14,7 +15,12 @@ Heavy modules (torch, diffusers, sentence-transformers) load on first use.
 from __future__ import annotations
 
 __all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "GraspDiffusion", "ModelConfig",
-           "default_checkpoint"]
+           "default_checkpoint", "REFINE_STEPS"]
+
+#: DataGen optimiser steps from a sample (``--refine``): twice DataGen's own 300, as the samples start farther
+#: from a grasp than its sampler's poses (on 240 held-out trials GSR 0.45 at 300 steps, 0.55 at 600;
+#: docs/graspnet.md)
+REFINE_STEPS = 600
 
 _LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
          "PoseCodec": ".pose", "GraspDiffusion": ".model", "ModelConfig": ".model"}

@@ -1,7 +1,7 @@
 """Evaluate a GraspNet checkpoint on held-out objects, beside its baselines (the paper's table "Semantic
 information-guided grasping generation").
 
-    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 300] [--json]
+    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 600] [--json]
 
 Trials: each evaluated row of ``DATA``'s test split (a validated grasp on a held-out object, its instruction the
 first of its descriptions) asks each method for ``n`` grasps on a fresh partial cloud of the object:
@@ -111,14 +111,17 @@ def _bbox_centre(asset) -> np.ndarray:
 
 
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
-             rows: int = 40, n: int = 4, refine_steps: int = 300, sim: str = "mujoco", seed: int = 0,
+             rows: int = 40, n: int = 4, refine_steps: int | None = None, sim: str = "mujoco", seed: int = 0,
              steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS,
              progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     from ..dataset import DatasetStore
     from ..plugins import registry
     from ..sim.validate import dataset_object
     from .infer import generate, instructed_fingers, object_cloud, realised, refine, validate
+    from . import REFINE_STEPS
     from .train import load_checkpoint
+
+    refine_steps = REFINE_STEPS if refine_steps is None else refine_steps
 
     unknown = sorted(set(methods) - set(METHODS))
     if unknown:

@@ -3,7 +3,7 @@ optionally validate in simulation.
 
     model, codec, info = load_checkpoint(ckpt, hand="leap")
     out = generate(model, codec, cloud, "pinch the mug's handle with thumb and index", n=16)
-    out = refine(hand, out, cloud=cloud, asset=asset, text="pinch the mug's handle ...", steps=300)
+    out = refine(hand, out, cloud=cloud, asset=asset, text="pinch the mug's handle ...")
     sem = realised(hand, out.grasp, asset=asset, cloud=cloud)
 
 Frames: ``cloud`` (N, 3) is in the object frame (metres); the model sees it centred on its mean and the decoded
@@ -96,15 +96,18 @@ def instructed_fingers(text: str, fingers: Sequence[str]) -> tuple[str, ...]:
 
 
 def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset: "ObjectAsset | None" = None,
-           text: str | None = None, fingers: Sequence[str] | None = None, steps: int = 300,
+           text: str | None = None, fingers: Sequence[str] | None = None, steps: int | None = None,
            seed: int = 0) -> DecodedGrasps:
     """Refined samples. With the object's surface (``asset``): DataGen's optimiser from the samples and DataGen's
     pregrasp and squeeze (:func:`omnidex_core.graspnet.refine.optimise_from`), under the grasp type and part
     ``text`` names (each sample's own where it names none, or without text). With only a point cloud: a few
     energy steps on the points (:func:`omnidex_core.graspnet.refine.refine_on_points`, touch term on
-    ``fingers``), the squeeze and pregrasp kept from the samples."""
+    ``fingers``), the squeeze and pregrasp kept from the samples. ``steps``: default
+    ``graspnet.REFINE_STEPS``."""
+    from . import REFINE_STEPS
     from .refine import instructed_part, instructed_type, optimise_from, refine_on_points
 
+    steps = REFINE_STEPS if steps is None else steps
     if steps <= 0:
         return grasps
     if asset is None:

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
+from . import REFINE_STEPS
 from .pose import DecodedGrasps
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -134,7 +135,7 @@ def _realised_semantics(hand: "HandModel", asset: "ObjectAsset", grasps: Decoded
 
 
 def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, *,
-                  grasp_type: "GraspType | int | str | None" = None, part: str | None = None, steps: int = 100,
+                  grasp_type: "GraspType | int | str | None" = None, part: str | None = None, steps: int = REFINE_STEPS,
                   seed: int = 0, optim: dict | None = None, states: dict | None = None) -> DecodedGrasps:
     """The samples ``grasps`` refined by DataGen's optimiser for ``steps`` steps and their pregrasp and squeeze
     derived by DataGen (module docstring). ``grasp_type`` / ``part``: the instructed ones (None: each sample's
