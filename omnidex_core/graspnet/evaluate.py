@@ -82,10 +82,9 @@ def _diversity(codec: PoseCodec, g: DecodedGrasps) -> float | None:
 def _trials(hand, asset, states: DecodedGrasps, row, sem, verdicts, classify) -> list[dict[str, Any]]:
     out = []
     want_f = set(row["contact_fingers"])
+    labels = classify(hand, asset, states.grasp.tolist()) if row["feix_id"] >= 0 else None
     for i in range(len(states.grasp)):
-        gt = None
-        if row["feix_id"] >= 0:
-            gt = bool(classify(hand, asset, states.grasp[i].tolist()).feix_id == row["feix_id"])
+        gt = None if labels is None else bool(labels[i].feix_id == row["feix_id"])
         pen = sem[i]["penetration_m"]
         out.append({"object": row["object"], "grasp_id": row["grasp_id"], "success": bool(verdicts[i]["success"]),
                     "fc": set(sem[i]["contact_fingers"]) == want_f, "gt": gt,
@@ -148,7 +147,7 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     rng = np.random.default_rng(seed)
     pick = rng.permutation(len(test))[:rows] if rows and rows < len(test) else np.arange(len(test))
     test = test.iloc[np.sort(pick)].reset_index(drop=True)
-    from ..reasoner import classify_state as classify  # ACC_GT: the Reasoner's type classifier
+    from ..reasoner import classify_states as classify  # ACC_GT: the Reasoner's type classifier
 
     train_df = data.split("train")
     trials: dict[str, list] = {m: [] for m in methods}
@@ -221,11 +220,17 @@ def _datagen_trials(stores, objects, hand, assets, classify, sim: str) -> list[d
         v = store.read(vt, columns=["grasp_id", "success"]).to_pandas()
         ok = dict(zip(v["grasp_id"], v["success"].fillna(False).astype(bool)))
         g = g[g["object"].isin(objects) & g["grasp_id"].isin(ok)]
-        for r in g.to_dict("records"):
+        recs = g.to_dict("records")
+        realised_type: dict[str, int | None] = {}  # grasp_id -> the classifier's Feix type, one batch per object
+        for obj in sorted({r["object"] for r in recs}):
+            rows = [r for r in recs if r["object"] == obj and r.get("feix_id") is not None]
+            for r, lab in zip(rows, classify(hand, assets[obj], [list(r["grasp_qpos"]) for r in rows])):
+                realised_type[r["grasp_id"]] = lab.feix_id
+        for r in recs:
             want = list(r["intended_fingers"])
             gt = None
             if r.get("feix_id") is not None:
-                gt = bool(classify(hand, assets[r["object"]], list(r["grasp_qpos"])).feix_id == int(r["feix_id"]))
+                gt = bool(realised_type[r["grasp_id"]] == int(r["feix_id"]))
             pen = r.get("max_penetration_m")
             out.append({"object": r["object"], "grasp_id": r["grasp_id"], "success": bool(ok[r["grasp_id"]]),
                         "fc": set(r["contact_fingers"]) == set(want), "gt": gt,

@@ -84,31 +84,18 @@ def initial_from_samples(hand: "HandModel", asset: "ObjectAsset", config, wrist_
     ``datagen.initial.project_onto_surface``), snapped to the nearest sample of the configuration's part when it
     lands elsewhere; the centre c is the targets' mean and the force direction v runs from the first primary
     target to the second."""
-    from ..datagen.initial import active_joint_mask, project_onto_surface
+    from ..datagen.initial import active_joint_mask, project_onto_surface, region_centres, snap_to_part
     from ..datagen.types import InitialPoses
 
     dt, dev = hand.dtype, hand.device
     pos, R, q = (x.to(dev, dt) for x in (wrist_pos, wrist_rot, q))
     B = q.shape[0]
     regions = tuple(config.contact_regions)
-    regs = hand.meta.regions
-    with torch.no_grad():
-        st = hand.forward(pos, R, q, with_surface=False)
-    cen = torch.stack([st.contact_points[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1)
-    nor = torch.nn.functional.normalize(
-        torch.stack([st.contact_normals[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1), dim=-1)
+    cen, nor = region_centres(hand, pos, R, q, regions)
     sdf = asset.sdf()
     tp, tn, lab = project_onto_surface(asset, sdf, cen.reshape(-1, 3).double().cpu().numpy(),
                                        nor.reshape(-1, 3).double().cpu().numpy())
-    pid = asset.part_index(config.part)
-    off = lab != pid
-    if off.any():  # the ray hit another part, or missed and the SDF projected it: onto the part's nearest sample
-        from scipy.spatial import cKDTree
-
-        cloud = asset.sample_surface(2048, seed=7, part=config.part)
-        _, nn = cKDTree(cloud.points).query(tp[off])
-        tp[off], tn[off] = cloud.points[nn], cloud.normals[nn]
-        lab[off] = pid
+    tp, tn = snap_to_part(asset, config.part, tp, tn, lab)  # the labels keep where the projection landed
     K = len(regions)
     tp_t = torch.as_tensor(tp, dtype=dt, device=dev).reshape(B, K, 3)
     tn_t = torch.as_tensor(tn, dtype=dt, device=dev).reshape(B, K, 3)
@@ -124,14 +111,12 @@ def initial_from_samples(hand: "HandModel", asset: "ObjectAsset", config, wrist_
 def _realised_semantics(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
                         ) -> list[tuple[int | None, str | None]]:
     from ..datagen.semantics import realised_semantics
-    from ..reasoner import classify_state
+    from ..reasoner import classify_states
 
     sem = realised_semantics(hand, asset, grasps.grasp.to(hand.dtype))
-    out = []
-    for i in range(len(grasps.grasp)):
-        label = classify_state(hand, asset, grasps.grasp[i].tolist())
-        out.append((label.feix_id if label.feix_id and label.feix_id > 0 else None, sem.affordance_vote[i] or None))
-    return out
+    labels = classify_states(hand, asset, grasps.grasp.tolist())
+    return [(lab.feix_id if lab.feix_id and lab.feix_id > 0 else None, vote or None)
+            for lab, vote in zip(labels, sem.affordance_vote)]
 
 
 def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, *,

@@ -26,20 +26,30 @@ from .errors import BackendError, ReasonerError, ResponseInvalidError
 from .inputs import GraspInputs, compute_inputs
 from .pipeline import GraspReasoning, Reasoner, ReasonOptions
 
-__all__ = ["reason_dataset", "classify_state", "label_grasp", "compute_inputs", "GraspInputs", "Reasoner",
+__all__ = ["reason_dataset", "classify_state", "classify_states", "label_grasp", "compute_inputs", "GraspInputs", "Reasoner",
            "ReasonOptions", "GraspReasoning", "ReasoningBackend", "AgentRequest", "AgentReply", "Usage",
            "ResponseCache", "REASONING_TABLE", "reasoning_schema", "make_backend", "AFFORDANCE_CLASSES",
            "PART_LABEL_AFFORDANCE", "part_affordance", "GraspState", "DefinitionLabel", "apply_definitions",
            "type_definitions", "ReasonerError", "BackendError", "ResponseInvalidError"]
 
 
-def classify_state(hand, asset, qpos) -> DefinitionLabel:
-    """Coarse class and Feix type of one realised hand state (qpos (7 + n_dof,), object frame) by the knowledge
-    base's written definitions, contacts from the contact semantic map (no simulator); GraspNet's ACC_GT uses it."""
+def classify_states(hand, asset, qpos, chunk: int = 64) -> list[DefinitionLabel]:
+    """Coarse class and Feix type of B realised hand states (qpos (B, 7 + n_dof), object frame) by the knowledge
+    base's written definitions, contacts from the contact semantic map (no simulator), the inputs computed in
+    batches of ``chunk``; GraspNet's ACC_GT and its refinement use it."""
     from .labeller import state_from_inputs
 
-    inputs = compute_inputs(hand, asset, [list(qpos)])[0]
-    return apply_definitions(state_from_inputs(inputs), type_definitions(hand.meta.name, hand.fingers))
+    qpos = [list(map(float, q)) for q in qpos]
+    if not qpos:
+        return []
+    defs = type_definitions(hand.meta.name, hand.fingers)
+    return [apply_definitions(state_from_inputs(inputs), defs)
+            for i in range(0, len(qpos), chunk) for inputs in compute_inputs(hand, asset, qpos[i:i + chunk])]
+
+
+def classify_state(hand, asset, qpos) -> DefinitionLabel:
+    """:func:`classify_states` of one state (qpos (7 + n_dof,))."""
+    return classify_states(hand, asset, [qpos])[0]
 
 
 def label_grasp(hand, asset, states, sim: str = "mujoco"):

@@ -108,3 +108,13 @@ def test_an_instructed_part_is_taken_outside_the_samplers_size_window():
         f_config(11, hand, mug, np.random.default_rng(0), part="body")
     cfg = f_config(11, hand, mug, np.random.default_rng(0), part="body", require_fit=False)
     assert (cfg.feix_id, cfg.part) == (11, "body")
+
+
+def test_batched_classifier_gives_each_states_label(penetrating_samples):
+    from omnidex_core.reasoner import classify_state, classify_states
+
+    hand, asset, raw = penetrating_samples
+    rows = raw.grasp.tolist()
+    one = [classify_state(hand, asset, q) for q in rows]
+    assert [(x.coarse, x.feix_id) for x in classify_states(hand, asset, rows, chunk=3)] == \
+        [(x.coarse, x.feix_id) for x in one]
