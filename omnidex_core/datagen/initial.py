@@ -46,7 +46,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
 
 __all__ = ["InitialSamplerConfig", "sample_initial_poses", "farthest_points", "SPREAD_SCALE", "joint_fingers",
-           "active_joint_mask", "collision_count", "NoInitialPosesError", "sample_starts", "project_onto_surface"]
+           "active_joint_mask", "collision_count", "NoInitialPosesError", "sample_starts", "project_onto_surface",
+           "snap_to_part", "region_centres"]
 
 
 class NoInitialPosesError(DataGenError):
@@ -196,6 +197,34 @@ def project_onto_surface(asset: "ObjectAsset", sdf, origins: np.ndarray, dirs: n
     return pts, nrm, lab
 
 
+@torch.no_grad()
+def region_centres(hand: "HandModel", wrist_pos: torch.Tensor, wrist_rot: torch.Tensor, q: torch.Tensor,
+                   regions: tuple[int, ...]) -> tuple[torch.Tensor, torch.Tensor]:
+    """Each contact region's centre (B, K, 3) and mean outward normal (unit, (B, K, 3)) at a pose: where the
+    targets of the designated regions are projected from."""
+    st = hand.forward(wrist_pos, wrist_rot, q, with_surface=False)
+    regs = hand.meta.regions
+    cen = torch.stack([st.contact_points[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1)
+    nor = torch.nn.functional.normalize(
+        torch.stack([st.contact_normals[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1), dim=-1)
+    return cen, nor
+
+
+def snap_to_part(asset: "ObjectAsset", part: str, points: np.ndarray, normals: np.ndarray, labels: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Targets (N, 3) with outward normals whose projection landed off ``part`` (``labels``: the part hit, -1 for
+    an SDF projection; :func:`project_onto_surface`) moved to the part's nearest surface sample (copies)."""
+    off = labels != asset.part_index(part)
+    points, normals = points.copy(), normals.copy()
+    if off.any():
+        from scipy.spatial import cKDTree
+
+        cloud = asset.sample_surface(2048, seed=7, part=part)
+        _, nn = cKDTree(cloud.points).query(points[off])
+        points[off], normals[off] = cloud.points[nn], cloud.normals[nn]
+    return points, normals
+
+
 def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspConfiguration,
                          contacts: PrimaryContacts, rng: np.random.Generator, *, batch: int = 64,
                          noise: float = 0.004, collision_threshold: int = 1, **options) -> InitialPoses:
@@ -317,12 +346,7 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
 
     # targets: one per designated region (primary regions = the primary contacts themselves)
     regions = tuple(config.contact_regions)
-    with torch.no_grad():
-        st = hand.forward(sel["wrist_pos"], sel["wrist_rot"], sel["q"], with_surface=False)
-    regs = hand.meta.regions
-    cen = torch.stack([st.contact_points[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1)  # (B,K,3)
-    nor = torch.nn.functional.normalize(
-        torch.stack([st.contact_normals[:, regs[i].start:regs[i].stop].mean(1) for i in regions], 1), dim=-1)
+    cen, nor = region_centres(hand, sel["wrist_pos"], sel["wrist_rot"], sel["q"], regions)
     v = sel["force_dir"]
     sign = torch.sign((nor * v[:, None]).sum(-1, keepdim=True))  # outward pad normal faces the object
     sign = torch.where(sign == 0, torch.ones_like(sign), sign)
@@ -332,14 +356,7 @@ def sample_initial_poses(hand: "HandModel", asset: "ObjectAsset", config: GraspC
     dd = dirs.reshape(-1, 3).double().cpu().numpy()
     tp, tn, lab = project_onto_surface(asset, sdf.to("cpu") if dev.type != "cpu" else sdf, o, dd)
     if cfg.snap_to_part:
-        pid = asset.part_index(config.part)
-        off = lab != pid
-        if off.any():
-            cloud = asset.sample_surface(2048, seed=7, part=config.part)
-            from scipy.spatial import cKDTree
-
-            _, nn = cKDTree(cloud.points).query(tp[off])
-            tp[off], tn[off] = cloud.points[nn], cloud.normals[nn]
+        tp, tn = snap_to_part(asset, config.part, tp, tn, lab)
     tp_t = torch.as_tensor(tp, dtype=dt, device=dev).reshape(B, Kr, 3)
     tn_t = torch.as_tensor(tn, dtype=dt, device=dev).reshape(B, Kr, 3)
     for slot, ri in enumerate(config.primary_regions):
