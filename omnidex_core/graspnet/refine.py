@@ -183,25 +183,22 @@ def _near_fingers(hand: "HandModel", qpos: torch.Tensor, pts: torch.Tensor, with
 
 
 def refine_on_points(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray,
-                     asset: "ObjectAsset | None" = None, fingers: Sequence[str] | None = None, steps: int = 30,
+                     fingers: Sequence[str] | None = None, steps: int = 30,
                      lr: float = 2e-3) -> DecodedGrasps:
     """A few dozen Adam steps of DataGen's energies on the grasp state (wrist, 6-D rotation, joints): the
-    ``finger`` touch term for ``fingers`` (default: per grasp, the fingers within 1 cm of the object), hand into
-    object (the asset's SDF, when there is an asset), object into hand, self-penetration and joint limits, with
-    ``EnergyWeights``' default weights. The squeeze keeps its joint offset from the grasp and the pregrasp its
+    ``finger`` touch term for ``fingers`` (default: per grasp, the fingers within 1 cm of the object), the cloud's
+    points into the hand, self-penetration and joint limits, with ``EnergyWeights``' default weights (there is no
+    surface to measure the hand inside the object: with one, :func:`optimise_from` is the refinement). The squeeze keeps its joint offset from the grasp and the pregrasp its
     back-off and joints."""
     from ..datagen import EnergyWeights
-    from ..datagen.energies import (finger_touch, joint_limits, penetration_hand_into_object,
-                                    penetration_object_into_hand, self_penetration)
+    from ..datagen.energies import finger_touch, joint_limits, penetration_object_into_hand, self_penetration
     from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matrix, rotmat_to_quat_wxyz
 
     if steps <= 0:
         return grasps
     w = EnergyWeights()
     dt = hand.dtype
-    pts = (torch.as_tensor(asset.sample_surface(1024, seed=0).points) if asset is not None
-           else torch.as_tensor(np.asarray(cloud))).to(dt)
-    sdf = asset.sdf(device=hand.device, geometry="mesh") if asset is not None else None
+    pts = torch.as_tensor(np.asarray(cloud)).to(dt)
     g = grasps.grasp.to(dt)
     B = len(g)
     groups = ([tuple(fingers)] * B if fingers else _near_fingers(hand, g, pts, 0.01))
@@ -213,11 +210,9 @@ def refine_on_points(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndar
     keys = sorted(set(groups))
     rows = {k: torch.tensor([i for i, gr in enumerate(groups) if gr == k]) for k in keys}
     for _ in range(steps):
-        st = hand.forward(pos, rot6d_to_matrix(r6), q, with_surface=sdf is not None)
+        st = hand.forward(pos, rot6d_to_matrix(r6), q, with_surface=False)
         e = w.pen_obj * penetration_object_into_hand(st, hand, obj) + w.spen * self_penetration(st, hand) \
             + w.joints * joint_limits(q, hand)
-        if sdf is not None:
-            e = e + w.pen * penetration_hand_into_object(st, sdf)
         total = e.sum()
         for k in keys:
             if not k:
