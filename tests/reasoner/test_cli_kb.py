@@ -128,8 +128,11 @@ def test_bench_split_is_by_object_fixed_and_covers_both_hands_and_classes():
         assert {r["hand"] for r in h} == {"leap", "dlr_hit2"}
         assert {r["coarse"] for r in h} == {"power", "intermediate", "precision"}
     # fixed by the name alone (SHA-256), not by the set's content or order
-    assert split_of("mug_000") == split_of("mug_000") and {split_of(o) for o in ("bottle_000", "box_000")} == \
-        {"test", "dev"}
+    import hashlib
+
+    for o in {r["object"] for r in rows}:  # the documented rule: dev when the name's first SHA-256 byte is even
+        assert split_of(o) == ("dev" if hashlib.sha256(o.encode()).digest()[0] % 2 == 0 else "test"), o
+    assert {split_of(o) for o in ("bottle_000", "box_000")} == {"test", "dev"}
 
 
 def test_cli_bench_reports_the_split_and_both_halves(tmp_path):
