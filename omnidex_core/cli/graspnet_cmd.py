@@ -67,13 +67,14 @@ def attach(app: typer.Typer) -> None:
         from ..graspnet.data import DataParams, build_data, check_sources
 
         check_output_dir(out, "--out")
-        check_sources(datasets, sim)
+        sources = check_sources(datasets, sim)
         params = DataParams(test_objects=_names(test_objects, "--test-objects"), val_fraction=val_fraction,
                             clouds=clouds, n_points=points, noise_std=noise,
                             heldout_instructions=heldout_instructions, sim=sim, seed=seed)
         with _bar("point clouds", json_) as bar:
             task = bar.add_task("clouds", total=None, info="")
-            meta = build_data(datasets, out, params, progress=lambda d, t: bar.update(task, completed=d, total=t))
+            meta = build_data(datasets, out, params, sources=sources,
+                              progress=lambda d, t: bar.update(task, completed=d, total=t))
         if json_:
             print_json(meta)
         else:

@@ -114,9 +114,10 @@ def _open_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None) -
     return out
 
 
-def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None) -> None:
-    """Every dataset opens and has a ``reasoning`` table and an fc validation table (checked before any work)."""
-    _open_sources(datasets, sim)
+def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None) -> list[tuple[Any, str]]:
+    """Every dataset opens and has a ``reasoning`` table and an fc validation table (checked before any work).
+    Returns the opened stores with their fc table, for :func:`build_data`'s ``sources``."""
+    return _open_sources(datasets, sim)
 
 
 def described_grasps(store: DatasetStore, vt: str) -> tuple[list[dict[str, Any]], str]:
@@ -173,12 +174,14 @@ def described_grasps(store: DatasetStore, vt: str) -> tuple[list[dict[str, Any]]
 
 
 def build_data(datasets: Sequence[str | os.PathLike[str]], out: str | os.PathLike[str], params: DataParams,
-               progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
-    """Build ``out`` from ``datasets`` (see the module docstring); returns the meta.json content."""
+               progress: Callable[[int, int], None] | None = None,
+               sources: list[tuple[Any, str]] | None = None) -> dict[str, Any]:
+    """Build ``out`` from ``datasets`` (see the module docstring); returns the meta.json content. ``sources``:
+    the datasets as :func:`check_sources` opened them (opened here when not given)."""
     from ..objects.pointcloud import partial_point_cloud
     from ..sim.validate import dataset_object
 
-    sources = _open_sources(datasets, params.sim)
+    sources = _open_sources(datasets, params.sim) if sources is None else sources
     if not 0 <= params.val_fraction < 1:
         raise GraspNetError(f"--val-fraction must be in [0, 1), got {params.val_fraction}")
     if params.clouds < 1 or params.n_points < 1:

@@ -36,6 +36,7 @@ import numpy as np
 import torch
 
 from ..errors import GraspNetError
+from ..stats import wilson
 from .data import load_data
 from .pose import DecodedGrasps, PoseCodec
 
@@ -64,7 +65,7 @@ def summarise(trials: Sequence[dict[str, Any]]) -> dict[str, Any]:
     for b in sorted({_bucket(t["n_fingers"]) for t in trials}):
         ts = [t for t in trials if _bucket(t["n_fingers"]) == b]
         by[b] = {"trials": len(ts), "gsr": float(np.mean([t["success"] for t in ts]))}
-    return {"trials": n, "successful": len(ok), "gsr": len(ok) / n,
+    return {"trials": n, "successful": len(ok), "gsr": len(ok) / n, "gsr_ci95": list(wilson(len(ok), n)),
             "acc_fc": rate(trials, "fc"), "acc_gt": rate(trials, "gt"), "acc_fa": rate(trials, "fa"),
             "acc_fc_success": rate(ok, "fc"), "acc_gt_success": rate(ok, "gt"), "acc_fa_success": rate(ok, "fa"),
             "penetration_mm": float(np.mean(pen)) if pen else None, "gsr_by_fingers": by}
@@ -240,7 +241,7 @@ def _datagen_trials(stores, objects, hand, assets, classify, sim: str) -> list[d
     return out
 
 
-_COLS = [("GSR", "gsr"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"), ("ACC_FA", "acc_fa"),
+_COLS = [("GSR", "gsr"), ("GSR 95 %", "gsr_ci95"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"), ("ACC_FA", "acc_fa"),
          ("FC|ok", "acc_fc_success"), ("GT|ok", "acc_gt_success"), ("FA|ok", "acc_fa_success"),
          ("pen mm", "penetration_mm"), ("diversity", "diversity")]
 
@@ -248,6 +249,8 @@ _COLS = [("GSR", "gsr"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"), ("ACC_FA", 
 def _fmt(v, key: str) -> str:
     if v is None:
         return "–"
+    if key == "gsr_ci95":
+        return f"{v[0]:.2f}-{v[1]:.2f}"
     return f"{v:.1f}" if key == "penetration_mm" else f"{v:.2f}" if key == "diversity" else f"{v:.3f}"
 
 

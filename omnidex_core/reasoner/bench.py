@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import time
 from collections import defaultdict
 from importlib import resources
@@ -30,6 +29,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ..errors import ReasonerError
+from ..stats import wilson
 from .backend import ReasoningBackend
 from .cache import ResponseCache
 from .inputs import GraspInputs, compute_inputs
@@ -37,7 +37,7 @@ from .kb import clear_query_cache
 from .pipeline import Reasoner, ReasonOptions
 
 __all__ = ["BENCH_FILE", "SPLITS", "split_of", "select_split", "load_bench", "bench_inputs", "ABLATIONS", "BenchRow",
-           "run_bench", "format_bench", "wilson", "human_agreement", "ERROR_FIELDS", "bench_errors"]
+           "run_bench", "format_bench", "human_agreement", "ERROR_FIELDS", "bench_errors"]
 
 BENCH_FILE = "bench_labels.jsonl"
 
@@ -74,16 +74,6 @@ ABLATIONS: dict[str, ReasonOptions] = {
     "  no affordance info": ReasonOptions(affordance=False),
 }
 DEFAULT_ROW = "multi + CoT + RAG"
-
-
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    if n == 0:
-        return (0.0, 0.0)
-    p = k / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
 
 
 def load_bench(path: str | Path | None = None) -> list[dict[str, Any]]:

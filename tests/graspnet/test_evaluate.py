@@ -21,6 +21,17 @@ def test_summarise_both_denominators():
     assert s["acc_gt"] == 0.5 and s["acc_gt_success"] == 0.0  # None (no label) is left out
     assert s["penetration_mm"] == 2.0
     assert s["gsr_by_fingers"] == {"2": {"trials": 2, "gsr": 0.5}, "4+": {"trials": 1, "gsr": 1.0}}
+    lo, hi = s["gsr_ci95"]  # Wilson 95 % interval: three trials say little
+    assert lo < 0.25 and hi > 0.9 and lo < s["gsr"] < hi
+
+
+def test_wilson_interval():
+    from omnidex_core.stats import wilson
+
+    assert wilson(0, 0) == (0.0, 0.0)
+    lo, hi = wilson(132, 240)  # 0.55 of 240 trials: about +- 0.06
+    assert abs(lo - 0.487) < 2e-3 and abs(hi - 0.612) < 2e-3
+    assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == 1.0
 
 
 def test_eval_cli(tiny_checkpoint, tiny_data):

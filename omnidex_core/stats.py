@@ -1,0 +1,19 @@
+"""Small statistics shared by the stages' benchmarks."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["wilson"]
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Wilson score interval of a rate of ``k`` successes in ``n`` trials (95 % for the default ``z``); (0, 0)
+    for no trials."""
+    if n == 0:
+        return (0.0, 0.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
