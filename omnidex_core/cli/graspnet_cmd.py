@@ -101,6 +101,8 @@ def attach(app: typer.Typer) -> None:
         layers: int = typer.Option(4, "--layers", min=1, max=24),
         prediction: str = typer.Option("epsilon", "--prediction", help="epsilon (the noise) | sample (the clean "
                                        "pose)"),
+        weights: Optional[str] = typer.Option(None, "--loss-weights", help="Weights of pose slices in the loss, "
+                                              "e.g. translation=10,rotation=4,joints=2 (1 elsewhere)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Train (or resume) a checkpoint with EMA weights; per-epoch losses go to CKPT.log.jsonl."""
@@ -119,7 +121,23 @@ def attach(app: typer.Typer) -> None:
         if prediction not in ("epsilon", "sample"):
             raise UsageError(f"--prediction {prediction!r}: choose epsilon or sample")
         from ._common import state
+        from ..graspnet.pose import PoseCodec
 
+        loss_weights: dict[str, float] = {}
+        for item in (weights or "").split(","):
+            if not item.strip():
+                continue
+            name, _, val = item.partition("=")
+            try:
+                w = float(val)
+            except ValueError:
+                raise UsageError(f"--loss-weights {item.strip()!r}: give NAME=NUMBER") from None
+            if name.strip() not in PoseCodec.layout(1) or w < 0:
+                raise UsageError(f"--loss-weights {item.strip()!r}: NAME is one of "
+                                 f"{', '.join(PoseCodec.layout(1))}, NUMBER >= 0")
+            loss_weights[name.strip()] = w
+        if set(loss_weights) == set(PoseCodec.layout(1)) and not any(loss_weights.values()):
+            raise UsageError("--loss-weights: every slice 0")
         enc = encoder or state(ctx).config().encoders.pointcloud
         registry().get("encoders", enc)
         cfg = TrainConfig(epochs=epochs, batch=batch, lr=lr, repeats=repeats, seed=seed)
@@ -131,7 +149,7 @@ def attach(app: typer.Typer) -> None:
                            info=f"epoch {info['epoch']}/{epochs} loss {info['loss']:.3f}")
 
             info = run_train(data, hand, out, cfg, {"point_encoder": enc, "d_model": d_model, "layers": layers,
-                                                     "prediction": prediction},
+                                                     "prediction": prediction, "loss_weights": loss_weights},
                              device=dev, progress=progress)
         if json_:
             print_json(info)

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from typing import Literal, NamedTuple
 
 import torch
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 from torch import nn
 
 from .encoders import PointCloudEncoder, TextEncoder, check_points, point_encoder, text_encoder
@@ -51,6 +51,33 @@ class ModelConfig(BaseModel):
     beta_end: float = Field(0.1, description="with 100 steps: alphas_cumprod[-1] = 0.006 (the cosine schedule's "
                             "2e-7 makes the first sampling steps divide the noise error by 5e-4)")
     clip: float = Field(2.5, description="DDIM clamps its clean-pose estimate to [-clip, clip] (0 = off)")
+    loss_weights: dict[str, float] = Field(default_factory=dict, description="weight of each pose slice "
+                                           "(PoseCodec.layout: translation, rotation, joints, ...) in the training "
+                                           "MSE, 1 where not given; normalised to a mean of 1 over the vector")
+
+    @field_validator("loss_weights")
+    @classmethod
+    def _known_slices(cls, v: dict[str, float]) -> dict[str, float]:
+        from .pose import PoseCodec
+
+        known = set(PoseCodec.layout(1))
+        bad = sorted(set(v) - known)
+        if bad:
+            raise ValueError(f"unknown pose slices {', '.join(bad)}; choose from {', '.join(known)}")
+        if any(w < 0 for w in v.values()) or (set(v) == known and not any(v.values())):
+            raise ValueError("loss weights must be >= 0, and not every slice 0")
+        return v
+
+    def weight_vector(self) -> torch.Tensor | None:
+        """Per-dimension weights (pose_dim,) of the training MSE, mean 1; None when all are 1."""
+        from .pose import PoseCodec
+
+        if not self.loss_weights:
+            return None
+        w = torch.ones(self.pose_dim)
+        for name, sl in PoseCodec.layout((self.pose_dim - 12) // 3).items():
+            w[sl] = float(self.loss_weights.get(name, 1.0))
+        return w / w.mean()
 
 
 class Condition(NamedTuple):
@@ -211,7 +238,9 @@ class GraspDiffusion(nn.Module):
         noise = torch.randn(x0.shape, generator=generator).to(self.device)
         xt = sch.add_noise(x0, noise, t)
         target = noise if self.cfg.prediction == "epsilon" else x0
-        return ((self(xt, t, cond) - target) ** 2).mean()
+        err = (self(xt, t, cond) - target) ** 2
+        w = self.cfg.weight_vector()
+        return (err if w is None else err * w.to(err)).mean()
 
     @torch.no_grad()
     def sample(self, cond: Condition, *, steps: int = 10, guidance: float = 2.0, sampler: str = "ddim",

@@ -56,10 +56,15 @@ class PoseCodec:
         self.upper = torch.as_tensor(np.asarray(upper, dtype=np.float64))
         self.hand = hand_name or ""
         self.n_dof = int(self.lower.numel())
-        n = self.n_dof
-        self.slices = {"translation": slice(0, 3), "rotation": slice(3, 9), "joints": slice(9, 9 + n),
-                       "squeeze": slice(9 + n, 9 + 2 * n), "pregrasp": slice(9 + 2 * n, 9 + 3 * n),
-                       "backoff": slice(9 + 3 * n, 12 + 3 * n)}
+        self.slices = self.layout(self.n_dof)
+
+    @staticmethod
+    def layout(n_dof: int) -> dict[str, slice]:
+        """The vector's slices (the table above) for a hand of ``n_dof`` joints."""
+        n = n_dof
+        return {"translation": slice(0, 3), "rotation": slice(3, 9), "joints": slice(9, 9 + n),
+                "squeeze": slice(9 + n, 9 + 2 * n), "pregrasp": slice(9 + 2 * n, 9 + 3 * n),
+                "backoff": slice(9 + 3 * n, 12 + 3 * n)}
 
     @property
     def dim(self) -> int:

@@ -101,3 +101,35 @@ def test_tiny_set_overfits():
     # the samples land on the training pose their instruction was paired with
     assert float((nearest == torch.arange(4).repeat_interleave(4)).float().mean()) >= 0.75, (nearest, err)
     assert float(err.median()) < 0.25 * float(spread), (err, spread)
+
+
+def test_loss_weights_weigh_the_pose_slices():
+    """``loss_weights`` scale each slice's squared error (mean 1 over the vector): with the translation alone the
+    loss is the MSE of its three numbers; unknown slices are refused."""
+    from pydantic import ValidationError
+
+    torch.manual_seed(0)
+    base = dict(hand="leap", pose_dim=60, d_model=32, layers=1, heads=4, pose_tokens=2,
+                point_encoder_config={"dim": 16, "hidden": 16, "n_tokens": 2})
+    plain = GraspDiffusion(ModelConfig(**base, prediction="sample"))
+    only_t = GraspDiffusion(ModelConfig(**base, prediction="sample", loss_weights={
+        "translation": 1.0, "rotation": 0, "joints": 0, "squeeze": 0, "pregrasp": 0, "backoff": 0}))
+    only_t.load_state_dict(plain.state_dict())
+    w = only_t.cfg.weight_vector()
+    assert w is not None and abs(float(w.mean()) - 1) < 1e-6 and torch.count_nonzero(w) == 3
+    assert ModelConfig(**base).weight_vector() is None
+    x0 = torch.rand(8, 60) * 2 - 1
+    cond = plain.condition(torch.randn(8, 64, 3) * 0.05, ["wrap the mug"] * 8)
+    with torch.no_grad():
+        sch = make_scheduler("ddpm", plain.cfg)
+        full = plain.loss(x0, cond, sch, generator=torch.Generator().manual_seed(3))
+        t_only = only_t.loss(x0, cond, sch, generator=torch.Generator().manual_seed(3))
+        # the same draw by hand: the clean-pose error on the translation's three numbers
+        g = torch.Generator().manual_seed(3)
+        t = torch.randint(0, plain.cfg.train_timesteps, (8,), generator=g)
+        xt = sch.add_noise(x0, torch.randn(x0.shape, generator=g), t)
+        err = (plain(xt, t, cond) - x0) ** 2
+    assert torch.allclose(full, err.mean(), atol=1e-6)
+    assert torch.allclose(t_only, err[:, :3].mean(), atol=1e-6)
+    with pytest.raises(ValidationError, match="unknown pose slices"):
+        ModelConfig(**base, loss_weights={"wrist": 2.0})
