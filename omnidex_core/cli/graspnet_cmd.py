@@ -101,8 +101,9 @@ def attach(app: typer.Typer) -> None:
         layers: int = typer.Option(4, "--layers", min=1, max=24),
         prediction: str = typer.Option("epsilon", "--prediction", help="epsilon (the noise) | sample (the clean "
                                        "pose)"),
-        weights: Optional[str] = typer.Option(None, "--loss-weights", help="Weights of pose slices in the loss, "
-                                              "e.g. translation=10,rotation=4,joints=2 (1 elsewhere)."),
+        weights: Optional[str] = typer.Option(None, "--loss-weights", help="Weights of pose slices in the loss "
+                                              "(1 for those not named; default: graspnet.LOSS_WEIGHTS, "
+                                              "translation=10,rotation=4,joints=2; 'uniform': all 1)."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
     ):
         """Train (or resume) a checkpoint with EMA weights; per-epoch losses go to CKPT.log.jsonl."""
@@ -123,8 +124,10 @@ def attach(app: typer.Typer) -> None:
         from ._common import state
         from ..graspnet.pose import PoseCodec
 
-        loss_weights: dict[str, float] = {}
-        for item in (weights or "").split(","):
+        from ..graspnet import LOSS_WEIGHTS
+
+        loss_weights: dict[str, float] = dict(LOSS_WEIGHTS) if weights is None else {}
+        for item in ("" if weights in (None, "uniform") else weights).split(","):
             if not item.strip():
                 continue
             name, _, val = item.partition("=")

@@ -15,12 +15,18 @@ Heavy modules (torch, diffusers, sentence-transformers) load on first use.
 from __future__ import annotations
 
 __all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "GraspDiffusion", "ModelConfig",
-           "default_checkpoint", "REFINE_STEPS"]
+           "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS"]
 
 #: DataGen optimiser steps from a sample (``--refine``): twice DataGen's own 300, as the samples start farther
 #: from a grasp than its sampler's poses (on 240 held-out trials GSR 0.45 at 300 steps, 0.55 at 600;
 #: docs/graspnet.md)
 REFINE_STEPS = 600
+
+#: Weights of the pose slices in the training loss (``ModelConfig.loss_weights``, 1 for the slices not named):
+#: what refinement keeps of a sample is its wrist pose and joints, the squeeze and pregrasp it derives anew. On
+#: 240 held-out trials these weights took GSR from 0.55 (uniform) to 0.71, ACC_FC from 0.79 to 0.87 (twice them:
+#: 0.69 / 0.83; docs/graspnet.md)
+LOSS_WEIGHTS = {"translation": 10.0, "rotation": 4.0, "joints": 2.0}
 
 _LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
          "PoseCodec": ".pose", "GraspDiffusion": ".model", "ModelConfig": ".model"}

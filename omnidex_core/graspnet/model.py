@@ -22,6 +22,7 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 from torch import nn
 
+from . import LOSS_WEIGHTS
 from .encoders import PointCloudEncoder, TextEncoder, check_points, point_encoder, text_encoder
 
 __all__ = ["ModelConfig", "Condition", "GraspDiffusion", "make_scheduler", "SAMPLERS"]
@@ -51,9 +52,10 @@ class ModelConfig(BaseModel):
     beta_end: float = Field(0.1, description="with 100 steps: alphas_cumprod[-1] = 0.006 (the cosine schedule's "
                             "2e-7 makes the first sampling steps divide the noise error by 5e-4)")
     clip: float = Field(2.5, description="DDIM clamps its clean-pose estimate to [-clip, clip] (0 = off)")
-    loss_weights: dict[str, float] = Field(default_factory=dict, description="weight of each pose slice "
-                                           "(PoseCodec.layout: translation, rotation, joints, ...) in the training "
-                                           "MSE, 1 where not given; normalised to a mean of 1 over the vector")
+    loss_weights: dict[str, float] = Field(default_factory=lambda: dict(LOSS_WEIGHTS), description="weight of "
+                                           "each pose slice (PoseCodec.layout: translation, rotation, joints, ...) "
+                                           "in the training MSE, 1 where not given ({} = uniform); normalised to a "
+                                           "mean of 1")
 
     @field_validator("loss_weights")
     @classmethod

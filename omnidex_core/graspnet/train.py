@@ -115,7 +115,9 @@ def load_checkpoint(path: str | os.PathLike[str], hand: str | None = None, devic
         raise CheckpointError(f"{path}: not an OmniDex GraspNet checkpoint")
     if hand is not None and ck["hand"] != hand:
         raise CheckpointError(f"{path}: checkpoint for hand {ck['hand']!r}, not {hand!r}")
-    cfg = ModelConfig.model_validate(ck["model_config"])
+    mc = dict(ck["model_config"])
+    mc.setdefault("loss_weights", {})  # written before the weights existed: trained with the uniform loss
+    cfg = ModelConfig.model_validate(mc)
     model = GraspDiffusion(cfg)
     model.load_state_dict(ck["state_dict"])
     model.eval()

@@ -103,6 +103,16 @@ def test_data_unknown_test_object(tmp_path, tiny_dataset):
     assert res.exit_code == 2 and "--test-objects" in res.output and "teapot_009" in res.output
 
 
+def test_checkpoint_without_loss_weights_reads_as_uniform(tiny_checkpoint, tmp_path):
+    """A checkpoint written before the loss weights existed was trained with the uniform loss and says so."""
+    ck = torch.load(tiny_checkpoint, map_location="cpu", weights_only=False)
+    assert ck["model_config"]["loss_weights"]  # new trainings weigh the slices (graspnet.LOSS_WEIGHTS)
+    del ck["model_config"]["loss_weights"]
+    torch.save(ck, tmp_path / "old.pt")
+    model, _, _ = load_checkpoint(tmp_path / "old.pt", hand="leap")
+    assert model.cfg.loss_weights == {} and model.cfg.weight_vector() is None
+
+
 def test_training_log_and_checkpoint(tiny_checkpoint):
     model, codec, info = load_checkpoint(tiny_checkpoint, hand="leap")
     assert codec.dim == model.cfg.pose_dim == 60 and info["epochs"] == 2

@@ -111,13 +111,15 @@ def test_loss_weights_weigh_the_pose_slices():
     torch.manual_seed(0)
     base = dict(hand="leap", pose_dim=60, d_model=32, layers=1, heads=4, pose_tokens=2,
                 point_encoder_config={"dim": 16, "hidden": 16, "n_tokens": 2})
-    plain = GraspDiffusion(ModelConfig(**base, prediction="sample"))
+    plain = GraspDiffusion(ModelConfig(**base, prediction="sample", loss_weights={}))
     only_t = GraspDiffusion(ModelConfig(**base, prediction="sample", loss_weights={
         "translation": 1.0, "rotation": 0, "joints": 0, "squeeze": 0, "pregrasp": 0, "backoff": 0}))
     only_t.load_state_dict(plain.state_dict())
     w = only_t.cfg.weight_vector()
     assert w is not None and abs(float(w.mean()) - 1) < 1e-6 and torch.count_nonzero(w) == 3
-    assert ModelConfig(**base).weight_vector() is None
+    assert ModelConfig(**base, loss_weights={}).weight_vector() is None  # uniform
+    default = ModelConfig(**base).weight_vector()  # graspnet.LOSS_WEIGHTS: the translation weighs most
+    assert default is not None and float(default[0]) > float(default[3]) > float(default[9]) > float(default[-1])
     x0 = torch.rand(8, 60) * 2 - 1
     cond = plain.condition(torch.randn(8, 64, 3) * 0.05, ["wrap the mug"] * 8)
     with torch.no_grad():
