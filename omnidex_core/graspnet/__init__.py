@@ -18,8 +18,8 @@ __all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "Gra
            "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS"]
 
 #: DataGen optimiser steps from a sample (``--refine``): twice DataGen's own 300, as the samples start farther
-#: from a grasp than its sampler's poses (on 240 held-out trials GSR 0.45 at 300 steps, 0.55 at 600;
-#: docs/graspnet.md)
+#: from a grasp than its sampler's poses (on 240 held-out trials, a model trained with the uniform loss: GSR 0.45
+#: at 300 steps, 0.55 at 600; docs/graspnet.md)
 REFINE_STEPS = 600
 
 #: Weights of the pose slices in the training loss (``ModelConfig.loss_weights``, 1 for the slices not named):
