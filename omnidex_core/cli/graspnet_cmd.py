@@ -122,25 +122,13 @@ def attach(app: typer.Typer) -> None:
         if prediction not in ("epsilon", "sample"):
             raise UsageError(f"--prediction {prediction!r}: choose epsilon or sample")
         from ._common import state
-        from ..graspnet.pose import PoseCodec
-
         from ..graspnet import LOSS_WEIGHTS
+        from ..graspnet.model import parse_loss_weights
 
-        loss_weights: dict[str, float] = dict(LOSS_WEIGHTS) if weights is None else {}
-        for item in ("" if weights in (None, "uniform") else weights).split(","):
-            if not item.strip():
-                continue
-            name, _, val = item.partition("=")
-            try:
-                w = float(val)
-            except ValueError:
-                raise UsageError(f"--loss-weights {item.strip()!r}: give NAME=NUMBER") from None
-            if name.strip() not in PoseCodec.layout(1) or w < 0:
-                raise UsageError(f"--loss-weights {item.strip()!r}: NAME is one of "
-                                 f"{', '.join(PoseCodec.layout(1))}, NUMBER >= 0")
-            loss_weights[name.strip()] = w
-        if set(loss_weights) == set(PoseCodec.layout(1)) and not any(loss_weights.values()):
-            raise UsageError("--loss-weights: every slice 0")
+        try:
+            loss_weights = dict(LOSS_WEIGHTS) if weights is None else parse_loss_weights(weights)
+        except ValueError as exc:
+            raise UsageError(f"--loss-weights {weights!r}: {exc}") from None
         enc = encoder or state(ctx).config().encoders.pointcloud
         registry().get("encoders", enc)
         cfg = TrainConfig(epochs=epochs, batch=batch, lr=lr, repeats=repeats, seed=seed)

@@ -25,7 +25,8 @@ from torch import nn
 from . import LOSS_WEIGHTS
 from .encoders import PointCloudEncoder, TextEncoder, check_points, point_encoder, text_encoder
 
-__all__ = ["ModelConfig", "Condition", "GraspDiffusion", "make_scheduler", "SAMPLERS"]
+__all__ = ["ModelConfig", "Condition", "GraspDiffusion", "make_scheduler", "SAMPLERS", "check_loss_weights",
+           "parse_loss_weights"]
 
 SAMPLERS = ("ddim", "dpm")
 
@@ -60,15 +61,7 @@ class ModelConfig(BaseModel):
     @field_validator("loss_weights")
     @classmethod
     def _known_slices(cls, v: dict[str, float]) -> dict[str, float]:
-        from .pose import PoseCodec
-
-        known = set(PoseCodec.layout(1))
-        bad = sorted(set(v) - known)
-        if bad:
-            raise ValueError(f"unknown pose slices {', '.join(bad)}; choose from {', '.join(known)}")
-        if any(w < 0 for w in v.values()) or (set(v) == known and not any(v.values())):
-            raise ValueError("loss weights must be >= 0, and not every slice 0")
-        return v
+        return check_loss_weights(v)
 
     def weight_vector(self) -> torch.Tensor | None:
         """Per-dimension weights (pose_dim,) of the training MSE, mean 1; None when all are 1."""
@@ -80,6 +73,37 @@ class ModelConfig(BaseModel):
         for name, sl in PoseCodec.layout((self.pose_dim - 12) // 3).items():
             w[sl] = float(self.loss_weights.get(name, 1.0))
         return w / w.mean()
+
+
+def check_loss_weights(weights: dict[str, float]) -> dict[str, float]:
+    """``weights`` if every name is a pose slice (``PoseCodec.layout``) and every weight >= 0, not all 0 (slices
+    not named weigh 1); ``ValueError`` saying which is not."""
+    from .pose import PoseCodec
+
+    known = list(PoseCodec.layout(1))
+    bad = sorted(set(weights) - set(known))
+    if bad:
+        raise ValueError(f"unknown pose slice {', '.join(bad)}; choose from {', '.join(known)}")
+    neg = sorted(k for k, w in weights.items() if not w >= 0)
+    if neg:
+        raise ValueError(f"weight of {', '.join(neg)} must be a number >= 0")
+    if set(weights) == set(known) and not any(weights.values()):
+        raise ValueError("every slice weighs 0")
+    return weights
+
+
+def parse_loss_weights(text: str) -> dict[str, float]:
+    """``"translation=10,rotation=4"`` -> its weights (checked); ``"uniform"`` -> {} (every slice 1)."""
+    if text.strip() == "uniform":
+        return {}
+    out: dict[str, float] = {}
+    for item in filter(None, (x.strip() for x in text.split(","))):
+        name, _, val = item.partition("=")
+        try:
+            out[name.strip()] = float(val)
+        except ValueError:
+            raise ValueError(f"{item!r} is not NAME=NUMBER") from None
+    return check_loss_weights(out)
 
 
 class Condition(NamedTuple):

@@ -133,5 +133,13 @@ def test_loss_weights_weigh_the_pose_slices():
         err = (plain(xt, t, cond) - x0) ** 2
     assert torch.allclose(full, err.mean(), atol=1e-6)
     assert torch.allclose(t_only, err[:, :3].mean(), atol=1e-6)
-    with pytest.raises(ValidationError, match="unknown pose slices"):
+    with pytest.raises(ValidationError, match="unknown pose slice"):
         ModelConfig(**base, loss_weights={"wrist": 2.0})
+    from omnidex_core.graspnet.model import parse_loss_weights
+
+    assert parse_loss_weights("translation=10, rotation=4") == {"translation": 10.0, "rotation": 4.0}
+    assert parse_loss_weights("uniform") == {}
+    for bad, why in (("translation", "NAME=NUMBER"), ("wrist=1", "unknown"), ("joints=-1", ">= 0"),
+                     ("translation=0,rotation=0,joints=0,squeeze=0,pregrasp=0,backoff=0", "every slice")):
+        with pytest.raises(ValueError, match=why):
+            parse_loss_weights(bad)
