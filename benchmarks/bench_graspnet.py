@@ -34,7 +34,8 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--object", default="mug_000")
-    ap.add_argument("--refine", type=int, default=None, help="refinement steps timed (default: graspnet.REFINE_STEPS; 0: skip)")
+    ap.add_argument("--refine", type=int, default=None,
+                    help="refinement steps timed (default: graspnet.REFINE_STEPS; 0: skip)")
     ap.add_argument("--refine-n", type=int, default=16, help="samples refined in one call")
     add_suite_args(ap)
     args = ap.parse_args()

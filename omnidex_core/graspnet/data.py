@@ -114,7 +114,8 @@ def _open_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None) -
     return out
 
 
-def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None) -> list[tuple[Any, str]]:
+def check_sources(datasets: Sequence[str | os.PathLike[str]], sim: str | None = None
+                  ) -> list[tuple[DatasetStore, str]]:
     """Every dataset opens and has a ``reasoning`` table and an fc validation table (checked before any work).
     Returns the opened stores with their fc table, for :func:`build_data`'s ``sources``."""
     return _open_sources(datasets, sim)
@@ -175,7 +176,7 @@ def described_grasps(store: DatasetStore, vt: str) -> tuple[list[dict[str, Any]]
 
 def build_data(datasets: Sequence[str | os.PathLike[str]], out: str | os.PathLike[str], params: DataParams,
                progress: Callable[[int, int], None] | None = None,
-               sources: list[tuple[Any, str]] | None = None) -> dict[str, Any]:
+               sources: list[tuple[DatasetStore, str]] | None = None) -> dict[str, Any]:
     """Build ``out`` from ``datasets`` (see the module docstring); returns the meta.json content. ``sources``:
     the datasets as :func:`check_sources` opened them (opened here when not given)."""
     from ..objects.pointcloud import partial_point_cloud

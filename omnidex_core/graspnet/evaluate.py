@@ -241,8 +241,8 @@ def _datagen_trials(stores, objects, hand, assets, classify, sim: str) -> list[d
     return out
 
 
-_COLS = [("GSR", "gsr"), ("GSR 95 %", "gsr_ci95"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"), ("ACC_FA", "acc_fa"),
-         ("FC|ok", "acc_fc_success"), ("GT|ok", "acc_gt_success"), ("FA|ok", "acc_fa_success"),
+_COLS = [("GSR", "gsr"), ("GSR 95 %", "gsr_ci95"), ("ACC_FC", "acc_fc"), ("ACC_GT", "acc_gt"),
+         ("ACC_FA", "acc_fa"), ("FC|ok", "acc_fc_success"), ("GT|ok", "acc_gt_success"), ("FA|ok", "acc_fa_success"),
          ("pen mm", "penetration_mm"), ("diversity", "diversity")]
 
 

@@ -70,7 +70,7 @@ class ModelConfig(BaseModel):
         if not self.loss_weights:
             return None
         w = torch.ones(self.pose_dim)
-        for name, sl in PoseCodec.layout((self.pose_dim - 12) // 3).items():
+        for name, sl in PoseCodec.layout_of_dim(self.pose_dim).items():
             w[sl] = float(self.loss_weights.get(name, 1.0))
         return w / w.mean()
 
@@ -78,9 +78,8 @@ class ModelConfig(BaseModel):
 def check_loss_weights(weights: dict[str, float]) -> dict[str, float]:
     """``weights`` if every name is a pose slice (``PoseCodec.layout``) and every weight >= 0, not all 0 (slices
     not named weigh 1); ``ValueError`` saying which is not."""
-    from .pose import PoseCodec
+    from .pose import SLICES as known
 
-    known = list(PoseCodec.layout(1))
     bad = sorted(set(weights) - set(known))
     if bad:
         raise ValueError(f"unknown pose slice {', '.join(bad)}; choose from {', '.join(known)}")
@@ -197,6 +196,8 @@ class GraspDiffusion(nn.Module):
         nn.init.zeros_(self.out.weight)
         nn.init.zeros_(self.out.bias)
         self._text: TextEncoder | None = None
+        w = cfg.weight_vector()  # the loss's per-dimension weights, fixed by the config
+        self.register_buffer("loss_weight", w if w is not None else torch.ones(cfg.pose_dim), persistent=False)
 
     # -- conditions ----------------------------------------------------------------------------------------
     @property
@@ -264,9 +265,7 @@ class GraspDiffusion(nn.Module):
         noise = torch.randn(x0.shape, generator=generator).to(self.device)
         xt = sch.add_noise(x0, noise, t)
         target = noise if self.cfg.prediction == "epsilon" else x0
-        err = (self(xt, t, cond) - target) ** 2
-        w = self.cfg.weight_vector()
-        return (err if w is None else err * w.to(err)).mean()
+        return (((self(xt, t, cond) - target) ** 2) * self.loss_weight).mean()
 
     @torch.no_grad()
     def sample(self, cond: Condition, *, steps: int = 10, guidance: float = 2.0, sampler: str = "ddim",

@@ -31,11 +31,12 @@ from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matr
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
 
-__all__ = ["PoseCodec", "DecodedGrasps", "T_SCALE", "B_SCALE", "SQUEEZE_GAIN"]
+__all__ = ["PoseCodec", "DecodedGrasps", "T_SCALE", "B_SCALE", "SQUEEZE_GAIN", "SLICES"]
 
 T_SCALE = 0.2  # m
 B_SCALE = 0.05  # m
 SQUEEZE_GAIN = 4.0
+SLICES = ("translation", "rotation", "joints", "squeeze", "pregrasp", "backoff")  # the vector's parts, in order
 
 
 class DecodedGrasps(NamedTuple):
@@ -60,11 +61,17 @@ class PoseCodec:
 
     @staticmethod
     def layout(n_dof: int) -> dict[str, slice]:
-        """The vector's slices (the table above) for a hand of ``n_dof`` joints."""
+        """The vector's slices (the table above, in the order of ``SLICES``) for a hand of ``n_dof`` joints."""
         n = n_dof
-        return {"translation": slice(0, 3), "rotation": slice(3, 9), "joints": slice(9, 9 + n),
-                "squeeze": slice(9 + n, 9 + 2 * n), "pregrasp": slice(9 + 2 * n, 9 + 3 * n),
-                "backoff": slice(9 + 3 * n, 12 + 3 * n)}
+        return dict(zip(SLICES, (slice(0, 3), slice(3, 9), slice(9, 9 + n), slice(9 + n, 9 + 2 * n),
+                                 slice(9 + 2 * n, 9 + 3 * n), slice(9 + 3 * n, 12 + 3 * n))))
+
+    @staticmethod
+    def layout_of_dim(dim: int) -> dict[str, slice]:
+        """:meth:`layout` of the hand whose vectors have ``dim`` numbers."""
+        if dim < 12 or (dim - 12) % 3:
+            raise ValueError(f"{dim} is not a pose size (12 + 3 n_dof)")
+        return PoseCodec.layout((dim - 12) // 3)
 
     @property
     def dim(self) -> int:

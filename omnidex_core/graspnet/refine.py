@@ -120,8 +120,9 @@ def _realised_semantics(hand: "HandModel", asset: "ObjectAsset", grasps: Decoded
 
 
 def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, *,
-                  grasp_type: "GraspType | int | str | None" = None, part: str | None = None, steps: int = REFINE_STEPS,
-                  seed: int = 0, optim: dict | None = None, states: dict | None = None) -> DecodedGrasps:
+                  grasp_type: "GraspType | int | str | None" = None, part: str | None = None,
+                  steps: int = REFINE_STEPS, seed: int = 0, optim: dict | None = None,
+                  states: dict | None = None) -> DecodedGrasps:
     """The samples ``grasps`` refined by DataGen's optimiser for ``steps`` steps and their pregrasp and squeeze
     derived by DataGen (module docstring). ``grasp_type`` / ``part``: the instructed ones (None: each sample's
     own, its realised type by the Reasoner's classifier and its affordance vote). The named part is taken even
@@ -188,8 +189,8 @@ def refine_on_points(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndar
     """A few dozen Adam steps of DataGen's energies on the grasp state (wrist, 6-D rotation, joints): the
     ``finger`` touch term for ``fingers`` (default: per grasp, the fingers within 1 cm of the object), the cloud's
     points into the hand, self-penetration and joint limits, with ``EnergyWeights``' default weights (there is no
-    surface to measure the hand inside the object: with one, :func:`optimise_from` is the refinement). The squeeze keeps its joint offset from the grasp and the pregrasp its
-    back-off and joints."""
+    surface to measure the hand inside the object: with one, :func:`optimise_from` is the refinement). The
+    squeeze keeps its joint offset from the grasp and the pregrasp its back-off and joints."""
     from ..datagen import EnergyWeights
     from ..datagen.energies import finger_touch, joint_limits, penetration_object_into_hand, self_penetration
     from ..hands.rotation import matrix_to_rot6d, quat_wxyz_to_rotmat, rot6d_to_matrix, rotmat_to_quat_wxyz

@@ -26,8 +26,8 @@ from .errors import BackendError, ReasonerError, ResponseInvalidError
 from .inputs import GraspInputs, compute_inputs
 from .pipeline import GraspReasoning, Reasoner, ReasonOptions
 
-__all__ = ["reason_dataset", "classify_state", "classify_states", "label_grasp", "compute_inputs", "GraspInputs", "Reasoner",
-           "ReasonOptions", "GraspReasoning", "ReasoningBackend", "AgentRequest", "AgentReply", "Usage",
+__all__ = ["reason_dataset", "classify_state", "classify_states", "label_grasp", "compute_inputs", "GraspInputs",
+           "Reasoner", "ReasonOptions", "GraspReasoning", "ReasoningBackend", "AgentRequest", "AgentReply", "Usage",
            "ResponseCache", "REASONING_TABLE", "reasoning_schema", "make_backend", "AFFORDANCE_CLASSES",
            "PART_LABEL_AFFORDANCE", "part_affordance", "GraspState", "DefinitionLabel", "apply_definitions",
            "type_definitions", "ReasonerError", "BackendError", "ResponseInvalidError"]

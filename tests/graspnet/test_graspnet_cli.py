@@ -104,7 +104,8 @@ def test_train_bad_input(tmp_path, tiny_data):
                     "'leap'", "'dlr_hit2'")
     _one_line_error(_run("graspnet", "train", tmp_path, "--hand", "leap", "--out", tmp_path / "x.pt"),
                     "graspnet data")
-    for bad in ("wrist=2", "translation=x", "translation=-1", "translation=0,rotation=0,joints=0,squeeze=0,pregrasp=0,backoff=0"):
+    for bad in ("wrist=2", "translation=x", "translation=-1",
+                "translation=0,rotation=0,joints=0,squeeze=0,pregrasp=0,backoff=0"):
         _one_line_error(_run("graspnet", "train", tiny_data, "--hand", "leap", "--out", tmp_path / "x.pt",
                              "--loss-weights", bad), "--loss-weights")
     assert not (tmp_path / "x.pt").exists()
