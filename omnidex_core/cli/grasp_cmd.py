@@ -8,18 +8,21 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from ..graspnet import REFINE_STEPS
+from ..graspnet import CANDIDATES, REFINE_STEPS
 from ._common import UsageError, check_output_file, console, print_json
 
 
 def _rank(results: list[dict], fingers: tuple[str, ...]) -> list[int]:
-    """Best first: held in simulation (when validated), then touching the instructed fingers, then shallower."""
+    """Best first: held in simulation (when validated), then the grasp critic's probability of holding (when
+    ranked), then touching the instructed fingers, then shallower."""
     def key(i):
         r = results[i]
         held = r.get("success")
         match = set(fingers) <= set(r["contact_fingers"]) if fingers else bool(r["contact_fingers"])
         pen = r["penetration_m"] if r["penetration_m"] is not None else 0.0
-        return (0 if held in (True, None) else 1, 0 if match else 1, -len(r["contact_fingers"]), pen)
+        p = r.get("p_hold")
+        return (0 if held in (True, None) else 1, -(p if p is not None else 0.0), 0 if match else 1,
+                -len(r["contact_fingers"]), pen)
 
     return sorted(range(len(results)), key=key)
 
@@ -38,6 +41,12 @@ def attach(app: typer.Typer) -> None:
         refine: int = typer.Option(REFINE_STEPS, "--refine", min=0, max=2000, help="Steps of DataGen's optimiser from "
                                    "the samples, under the type and part the text names; then DataGen's pregrasp "
                                    "and squeeze (with --points: energy steps on the points). 0: none."),
+        candidates: Optional[int] = typer.Option(None, "--candidates", min=1, max=64, help="Samples per returned "
+                                                 f"grasp: k x n refined, the n the grasp critic rates likeliest "
+                                                 f"to hold kept (default {CANDIDATES} with --object / --mesh and "
+                                                 "--refine > 0, else 1)."),
+        critic: Optional[Path] = typer.Option(None, "--critic", help="Grasp critic for --candidates (default: "
+                                              "the one shipped for the hand)."),
         validate: bool = typer.Option(False, "--validate", help="Run the fc protocol in the simulator."),
         out: Optional[Path] = typer.Option(None, "--out", "-o", help="Write the grasps and their semantics "
                                            "(.json)."),
@@ -58,7 +67,8 @@ def attach(app: typer.Typer) -> None:
 
         from ..graspnet import default_checkpoint
         from ..graspnet.infer import (check_text, generate, instructed_fingers, object_cloud, read_ply_points,
-                                      realised, refine as run_refine, validate as run_validate)
+                                      realised, refine as run_refine, refine_ranked,
+                                      validate as run_validate)
         from ..graspnet.model import SAMPLERS
         from ..graspnet.train import load_checkpoint
         from ._common import state
@@ -80,6 +90,9 @@ def attach(app: typer.Typer) -> None:
         if points is not None and (validate or png is not None):
             raise UsageError(f"{'--validate' if validate else '--png'} needs the object's surface: give --object "
                              "or --mesh instead of --points")
+        if candidates is not None and candidates > 1 and (points is not None or not refine):
+            raise UsageError(f"--candidates {candidates}: the grasp critic ranks grasps refined on the object's "
+                             "surface; give --object or --mesh and --refine > 0 (or --candidates 1)")
         if validate:
             st.registry.get("sims", sim)
         ckpt = checkpoint or default_checkpoint(hand_model.name)
@@ -87,6 +100,19 @@ def attach(app: typer.Typer) -> None:
             raise UsageError(f"--hand {hand_model.name}: no GraspNet checkpoint ships for this hand; train one "
                              "(omnidex graspnet train) and pass --checkpoint")
         model, codec, _ = load_checkpoint(ckpt, hand=hand_model.name)
+        k = candidates if candidates is not None else (CANDIDATES if points is None and refine else 1)
+        grasp_critic = None
+        if k > 1:
+            from ..graspnet.critic import default_critic, load_critic
+
+            path = critic or default_critic(hand_model.name)
+            if critic is None and not path.is_file():
+                if candidates is not None:
+                    raise UsageError(f"--hand {hand_model.name}: no grasp critic ships for this hand; train one "
+                                     "(omnidex graspnet critic) and pass --critic")
+                k = 1
+            else:
+                grasp_critic = load_critic(path, hand=hand_model.name)[0]
 
         asset = None
         if object_ is not None:
@@ -101,9 +127,14 @@ def attach(app: typer.Typer) -> None:
             asset = import_mesh(mesh, mesh.stem.lower().replace("-", "_").replace(" ", "_") or "mesh")
         cloud = object_cloud(asset, seed=seed) if asset is not None else read_ply_points(points)
 
-        grasps = generate(model, codec, cloud, text, n, steps=steps, guidance=guidance, sampler=sampler, seed=seed)
+        grasps = generate(model, codec, cloud, text, n * k, steps=steps, guidance=guidance, sampler=sampler,
+                          seed=seed)
         fingers = instructed_fingers(text, hand_model.fingers)
-        if refine:
+        p_hold = None
+        if grasp_critic is not None:
+            grasps, p_hold = refine_ranked(hand_model, grasps, asset=asset, critic=grasp_critic, keep=n, text=text,
+                                           steps=refine, seed=seed)
+        elif refine:
             grasps = run_refine(hand_model, grasps, cloud=cloud, asset=asset, text=text, fingers=fingers or None,
                                 steps=refine, seed=seed)
         sem = realised(hand_model, grasps.grasp, asset=asset, cloud=cloud)
@@ -111,12 +142,14 @@ def attach(app: typer.Typer) -> None:
         results = []
         for i in range(n):
             r = {"index": i, **sem[i], "success": None if verdicts is None else bool(verdicts[i]["success"]),
+                 "p_hold": None if p_hold is None else float(p_hold[i]),
                  "pregrasp_qpos": grasps.pregrasp[i].tolist(), "grasp_qpos": grasps.grasp[i].tolist(),
                  "squeeze_qpos": grasps.squeeze[i].tolist()}
             results.append(r)
         order = _rank(results, fingers)
         doc = {"schema": 1, "hand": hand_model.name, "object": asset.name if asset is not None else str(points),
                "text": text, "instructed_fingers": list(fingers), "checkpoint": str(ckpt), "refine": refine,
+               "candidates": k,
                "validated": validate, "best": order, "grasps": results}
         if out is not None:
             from ..objects.paths import atomic_write_bytes
@@ -141,14 +174,17 @@ def attach(app: typer.Typer) -> None:
         if json_:
             print_json(doc)
             return
-        t = Table(title=f"{n} grasps: {text!r} on {doc['object']} ({hand_model.name})")
-        for col in ("#", "contact fingers", "palm", "part", "pen mm", *(("held",) if validate else ())):
+        t = Table(title=f"{n} grasps{f' (the critic best of {n * k})' if k > 1 else ''}: {text!r} on "
+                        f"{doc['object']} ({hand_model.name})")
+        for col in ("#", "contact fingers", "palm", "part", "pen mm", *(("p(hold)",) if p_hold is not None else ()),
+                    *(("held",) if validate else ())):
             t.add_column(col)
         for i in order:
             r = results[i]
             pen = "–" if r["penetration_m"] is None else f"{1000 * r['penetration_m']:.1f}"
             t.add_row(str(i), ", ".join(r["contact_fingers"]) or "–", "yes" if r["palm_contact"] else "",
-                      r["part"] or "–", pen, *(("yes" if r["success"] else "no",) if validate else ()))
+                      r["part"] or "–", pen, *((f"{r['p_hold']:.2f}",) if p_hold is not None else ()),
+                      *(("yes" if r["success"] else "no",) if validate else ()))
         console.print(t)
         if validate:
             held = sum(bool(r["success"]) for r in results)

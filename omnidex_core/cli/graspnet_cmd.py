@@ -1,4 +1,5 @@
-"""``omnidex graspnet data | train | eval``: GraspNet's training data, training, and evaluation."""
+"""``omnidex graspnet data | train | critic | eval``: GraspNet's training data, training, its grasp critic, and
+evaluation."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from typing import Optional
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from ..graspnet import REFINE_STEPS
+from ..graspnet import CANDIDATES, REFINE_STEPS
 from ._common import UsageError, check_output_dir, check_output_file, console, err_console, print_json
 
 DEVICES = ("cpu", "cuda")
@@ -151,6 +152,38 @@ def attach(app: typer.Typer) -> None:
                           f"{fmt(last['val_loss'])}, held-out instructions {fmt(last['instruction_loss'])}, "
                           f"held-out objects {fmt(last['test_loss'])}; log {log_path(out)}")
 
+    @grp.command("critic")
+    def critic(
+        datasets: list[Path] = typer.Argument(..., help="DataGen dataset directories with an fc validation table."),
+        hand: str = typer.Option(..., "--hand", help="Hand plugin (one critic per hand)."),
+        out: Path = typer.Option(..., "--out", "-o", help="Critic file (.pt)."),
+        epochs: int = typer.Option(60, "--epochs", min=1, max=10000),
+        sim: str = typer.Option("mujoco", "--sim", help="Simulator of the validation table."),
+        seed: int = typer.Option(0, "--seed"),
+        json_: bool = typer.Option(False, "--json", help="Machine-readable summary."),
+    ):
+        """Train the grasp critic (graspnet.critic): which refined grasps hold, learned from DataGen's grasps."""
+        from ..graspnet.critic import save_critic, train_critic
+        from ..plugins import registry
+
+        hand_name = registry().get("hands", hand).name
+        check_output_file(out, "--out", (".pt",))
+        for d in datasets:
+            if not d.is_dir():
+                raise UsageError(f"{d}: no such dataset directory")
+        with _bar("critic", json_) as bar:
+            task = bar.add_task("critic", total=None, info="")
+            model, info = train_critic(datasets, hand_name, epochs=epochs, seed=seed, sim=sim,
+                                       progress=lambda d, t: bar.update(task, completed=d, total=t))
+        save_critic(out, model, info)
+        if json_:
+            print_json(info)
+        else:
+            fmt = lambda v: "–" if v is None else f"{v:.3f}"  # noqa: E731
+            console.print(f"{out}: {info['examples']} grasps on {len(info['objects'])} objects ({info['held']:.1%} "
+                          f"held); split-by-object AUC {fmt(info['cv_auc'])}, within a unit "
+                          f"{fmt(info['cv_within_unit_auc'])}")
+
     @grp.command("eval")
     def evaluate(
         ckpt: Path = typer.Argument(..., help="Checkpoint file."),
@@ -161,6 +194,11 @@ def attach(app: typer.Typer) -> None:
         n: int = typer.Option(4, "--n", min=1, help="Grasps per instruction and method."),
         refine: int = typer.Option(REFINE_STEPS, "--refine", min=0, help="Steps of DataGen's optimiser from each "
                                    "learned method's grasps (graspnet.refine.optimise_from)."),
+        candidates: int = typer.Option(CANDIDATES, "--candidates", min=1, max=64, help="Candidates per grasp "
+                                       "for the learned methods: k x n refined, the n the grasp critic rates best "
+                                       "kept (1: no ranking)."),
+        critic: Optional[Path] = typer.Option(None, "--critic", help="Grasp critic (default: the one shipped "
+                                              "for the hand)."),
         methods: str = typer.Option(",".join(("graspnet", "no_text", "retrieval", "datagen")), "--methods"),
         sim: str = typer.Option("mujoco", "--sim"),
         guidance: float = typer.Option(2.0, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
@@ -177,7 +215,8 @@ def attach(app: typer.Typer) -> None:
         with _bar("evaluating", json_) as bar:
             task = bar.add_task("eval", total=None, info="")
             res = run_eval(ckpt, data, objects=_names(objects, "--objects") or None, rows=rows, n=n,
-                           refine_steps=refine, sim=sim, seed=seed, guidance=guidance, methods=_names(methods, "--methods"),
+                           refine_steps=refine, sim=sim, seed=seed, guidance=guidance,
+                           methods=_names(methods, "--methods"), candidates=candidates, critic=critic,
                            progress=lambda d, t: bar.update(task, completed=d, total=t))
         if json_:
             print_json(res)

@@ -7,6 +7,7 @@
     train.py      training with EMA, checkpoints and exact resume
     infer.py      sampling, realised semantics, validation
     refine.py     refinement: DataGen's optimiser and states from the samples
+    critic.py     GraspCritic: which refined grasps hold, learned from DataGen's validated and failed grasps
     evaluate.py   GSR / ACC_FC / ACC_GT / ACC_FA / penetration / diversity and the baselines
 
 Heavy modules (torch, diffusers, sentence-transformers) load on first use.
@@ -15,7 +16,7 @@ Heavy modules (torch, diffusers, sentence-transformers) load on first use.
 from __future__ import annotations
 
 __all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "GraspDiffusion", "ModelConfig",
-           "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS"]
+           "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS", "CANDIDATES"]
 
 #: DataGen optimiser steps from a sample (``--refine``): twice DataGen's own 300, as the samples start farther
 #: from a grasp than its sampler's poses (on 240 held-out trials, a model trained with the uniform loss: GSR 0.45
@@ -27,6 +28,10 @@ REFINE_STEPS = 600
 #: 240 held-out trials these weights took GSR from 0.55 (uniform) to 0.71, ACC_FC from 0.79 to 0.87 (twice them:
 #: 0.69 / 0.83; docs/graspnet.md)
 LOSS_WEIGHTS = {"translation": 10.0, "rotation": 4.0, "joints": 2.0}
+
+#: Candidates per returned grasp (``--candidates``): ``k * n`` samples are refined and the ``n`` the grasp critic
+#: (``critic.py``) rates likeliest to hold are kept
+CANDIDATES = 4
 
 _LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
          "PoseCodec": ".pose", "GraspDiffusion": ".model", "ModelConfig": ".model"}

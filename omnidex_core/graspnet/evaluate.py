@@ -1,7 +1,8 @@
 """Evaluate a GraspNet checkpoint on held-out objects, beside its baselines (the paper's table "Semantic
 information-guided grasping generation").
 
-    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 600] [--json]
+    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 600] [--candidates 4]
+                                  [--critic F] [--json]
 
 Trials: each evaluated row of ``DATA``'s test split (a validated grasp on a held-out object, its instruction the
 first of its descriptions) asks each method for ``n`` grasps on a fresh partial cloud of the object:
@@ -17,7 +18,10 @@ first of its descriptions) asks each method for ``n`` grasps on a fresh partial 
 The learned methods get the same ``--refine`` steps of DataGen's optimiser from their grasps, then DataGen's
 pregrasp and squeeze (``infer.refine`` -> ``refine.optimise_from``): under the grasp type and part the instruction
 names for ``graspnet`` and ``retrieval``; ``no_text`` has no instruction, so each of its grasps is refined as the
-type and part it realises. Per method:
+type and part it realises. With ``--candidates k`` (> 1) each learned method draws ``k * n`` grasps (``retrieval``:
+the ``k * n`` nearest instructions' grasps), refines them all and keeps the ``n`` the grasp critic
+(``critic.py``) rates likeliest to hold (``infer.refine_ranked``); the time per grasp counts all ``k``. Per
+method:
 GSR (fc protocol in the simulator), ACC_FC (realised contact fingers = the instructed set), ACC_GT (the
 Reasoner's classifier on the realised grasp gives the instructed Feix type), ACC_FA (the affordance vote is the
 instructed part), mean penetration (mm), diversity (mean pairwise distance of the normalised poses of one
@@ -112,12 +116,13 @@ def _bbox_centre(asset) -> np.ndarray:
 
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
              rows: int = 40, n: int = 4, refine_steps: int | None = None, sim: str = "mujoco", seed: int = 0,
-             steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS,
-             progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+             steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS, candidates: int = 1,
+             critic: str | Path | None = None, progress: Callable[[int, int], None] | None = None
+             ) -> dict[str, Any]:
     from ..dataset import DatasetStore
     from ..plugins import registry
     from ..sim.validate import dataset_object
-    from .infer import generate, instructed_fingers, object_cloud, realised, refine, validate
+    from .infer import generate, instructed_fingers, object_cloud, realised, refine, refine_ranked, validate
     from . import REFINE_STEPS
     from .train import load_checkpoint
 
@@ -126,8 +131,17 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     unknown = sorted(set(methods) - set(METHODS))
     if unknown:
         raise GraspNetError(f"--methods: unknown {', '.join(unknown)}; choose from {', '.join(METHODS)}")
+    if candidates < 1:
+        raise GraspNetError(f"--candidates {candidates}: give 1 or more")
+    if candidates > 1 and refine_steps <= 0:
+        raise GraspNetError("--candidates > 1 ranks refined grasps: give --refine > 0 (or --candidates 1)")
     model, codec, info = load_checkpoint(ckpt)
     hand = registry().create("hands", model.cfg.hand)
+    grasp_critic = None
+    if candidates > 1:
+        from .critic import default_critic, load_critic
+
+        grasp_critic = load_critic(critic or default_critic(hand.name), hand=hand.name)[0]
     data_dir = data_dir or info.get("data_dir")
     if not data_dir:
         raise GraspNetError(f"{ckpt}: the checkpoint names no data directory; give --data")
@@ -171,22 +185,28 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
             if m == "datagen":
                 continue
             t0 = time.perf_counter()
+            k = n * candidates
             if m in ("graspnet", "no_text"):
-                st = generate(model, codec, cloud, text if m == "graspnet" else None, n, steps=steps,
+                st = generate(model, codec, cloud, text if m == "graspnet" else None, k, steps=steps,
                               guidance=guidance, seed=seed * 1009 + ri)
             else:
                 q = model.text.encode([text]).pooled
                 order = torch.argsort(bank @ q[0], descending=True).tolist()
                 chosen: list[int] = []
-                for k in order:
-                    if bank_rows[k] not in chosen:
-                        chosen.append(bank_rows[k])
-                    if len(chosen) == n:
+                for j in order:
+                    if bank_rows[j] not in chosen:
+                        chosen.append(bank_rows[j])
+                    if len(chosen) == k:
                         break
-                st = _align([train_df.iloc[k] for k in chosen], train_centres, _bbox_centre(asset))
-            st = refine(hand, st, cloud=cloud, asset=asset, text=None if m == "no_text" else text,
-                        fingers=instructed_fingers(text, hand.fingers) or None, steps=refine_steps,
-                        seed=seed * 1009 + ri)
+                st = _align([train_df.iloc[j] for j in chosen], train_centres, _bbox_centre(asset))
+            if grasp_critic is not None:
+                st, _ = refine_ranked(hand, st, asset=asset, critic=grasp_critic, keep=n,
+                                      text=None if m == "no_text" else text, steps=refine_steps,
+                                      seed=seed * 1009 + ri)
+            else:
+                st = refine(hand, st, cloud=cloud, asset=asset, text=None if m == "no_text" else text,
+                            fingers=instructed_fingers(text, hand.fingers) or None, steps=refine_steps,
+                            seed=seed * 1009 + ri)
             seconds[m] += time.perf_counter() - t0
             sem = realised(hand, st.grasp, asset=asset)
             verdicts = validate(hand.name, asset, st, sim=sim)
@@ -198,7 +218,8 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     if "datagen" in methods:
         trials["datagen"] = _datagen_trials(stores, objects, hand, assets, classify, sim)
     out = {"schema": 1, "checkpoint": str(ckpt), "hand": hand.name, "data": str(data_dir), "objects": objects,
-           "rows": len(test), "n": n, "refine_steps": refine_steps, "sim": sim, "sampler_steps": steps,
+           "rows": len(test), "n": n, "candidates": candidates, "refine_steps": refine_steps, "sim": sim,
+           "sampler_steps": steps,
            "guidance": guidance, "methods": {}}
     for m in methods:
         s = summarise(trials[m])

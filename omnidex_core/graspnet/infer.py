@@ -4,6 +4,9 @@ optionally validate in simulation.
     model, codec, info = load_checkpoint(ckpt, hand="leap")
     out = generate(model, codec, cloud, "pinch the mug's handle with thumb and index", n=16)
     out = refine(hand, out, cloud=cloud, asset=asset, text="pinch the mug's handle ...")
+    # or: 4 x 16 samples, refined, the 16 a grasp critic rates likeliest to hold (graspnet.critic)
+    out, p_hold = refine_ranked(hand, generate(model, codec, cloud, text, n=64), asset=asset,
+                                critic=load_critic(default_critic("leap"))[0], keep=16, text=text)
     sem = realised(hand, out.grasp, asset=asset, cloud=cloud)
 
 Frames: ``cloud`` (N, 3) is in the object frame (metres); the model sees it centred on its mean and the decoded
@@ -27,10 +30,11 @@ from .pose import DecodedGrasps, PoseCodec
 if TYPE_CHECKING:  # pragma: no cover
     from ..hands import HandModel
     from ..objects.asset import ObjectAsset
+    from .critic import GraspCritic
     from .model import GraspDiffusion
 
-__all__ = ["check_text", "read_ply_points", "object_cloud", "generate", "refine", "realised", "validate",
-           "instructed_fingers"]
+__all__ = ["check_text", "read_ply_points", "object_cloud", "generate", "refine", "refine_ranked", "critic_scores",
+           "realised", "validate", "instructed_fingers"]
 
 
 def check_text(text: str | None, where: str = "--text") -> str:
@@ -115,6 +119,40 @@ def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset
     t = instructed_type(text) if text else None
     p = instructed_part(text, asset) if text else None
     return optimise_from(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
+
+
+def critic_scores(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, energies: dict[str, np.ndarray],
+                  active_fingers: np.ndarray, critic: "GraspCritic") -> np.ndarray:
+    """The critic's probability that each refined grasp holds (``graspnet.critic``), from the optimiser's final
+    energies and active-finger counts (``refine.optimise_with_energies``) and the grasp's realised semantics."""
+    from .critic import features
+
+    sem = realised(hand, grasps.grasp, asset=asset)
+    x = features(energies, active_fingers, [r["contact_links"] for r in sem], [r["contact_fingers"] for r in sem],
+                 [r["palm_contact"] for r in sem], [r["penetration_m"] for r in sem],
+                 grasps.grasp[:, 7:].numpy(), grasps.squeeze[:, 7:].numpy())
+    return critic.prob(x)
+
+
+def refine_ranked(hand: "HandModel", grasps: DecodedGrasps, *, asset: "ObjectAsset", critic: "GraspCritic",
+                  keep: int, text: str | None = None, steps: int | None = None, seed: int = 0
+                  ) -> tuple[DecodedGrasps, np.ndarray]:
+    """Every sample refined as :func:`refine` does with the object's surface, then the ``keep`` the critic
+    rates likeliest to hold, best first, with the critic's probabilities. Sampling ``k * keep`` candidates and
+    keeping ``keep`` is the ``--candidates k`` of ``omnidex grasp`` and ``graspnet eval``."""
+    from . import REFINE_STEPS
+    from .refine import instructed_part, instructed_type, optimise_with_energies
+
+    steps = REFINE_STEPS if steps is None else steps
+    if steps <= 0:
+        raise GraspNetError("ranking by the critic needs refinement (--refine > 0): it reads the optimiser's "
+                            "final energies")
+    t = instructed_type(text) if text else None
+    p = instructed_part(text, asset) if text else None
+    out, energies, active = optimise_with_energies(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
+    score = critic_scores(hand, asset, out, energies, active, critic)
+    order = torch.as_tensor(np.argsort(-score, kind="stable")[:keep].copy())
+    return DecodedGrasps(*(x[order] for x in out)), score[order.numpy()]
 
 
 def realised(hand: "HandModel", qpos: torch.Tensor, *, asset: "ObjectAsset | None" = None,

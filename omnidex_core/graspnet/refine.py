@@ -32,7 +32,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..objects.asset import ObjectAsset
     from ..taxonomy import GraspType
 
-__all__ = ["instructed_type", "instructed_part", "initial_from_samples", "optimise_from", "refine_on_points"]
+__all__ = ["instructed_type", "instructed_part", "initial_from_samples", "optimise_from", "optimise_with_energies",
+           "refine_on_points"]
 
 _WORD = re.compile(r"[a-z0-9]+")
 _DIGIT_WORDS = {"finger", "fingers", "fingertip", "fingertips"}
@@ -123,12 +124,24 @@ def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
                   grasp_type: "GraspType | int | str | None" = None, part: str | None = None,
                   steps: int = REFINE_STEPS, seed: int = 0, optim: dict | None = None,
                   states: dict | None = None) -> DecodedGrasps:
+    """The samples ``grasps`` refined by DataGen's optimiser (:func:`optimise_with_energies`, without the
+    energies)."""
+    return optimise_with_energies(hand, asset, grasps, grasp_type=grasp_type, part=part, steps=steps, seed=seed,
+                                  optim=optim, states=states)[0]
+
+
+def optimise_with_energies(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, *,
+                           grasp_type: "GraspType | int | str | None" = None, part: str | None = None,
+                           steps: int = REFINE_STEPS, seed: int = 0, optim: dict | None = None,
+                           states: dict | None = None) -> tuple[DecodedGrasps, dict[str, np.ndarray], np.ndarray]:
     """The samples ``grasps`` refined by DataGen's optimiser for ``steps`` steps and their pregrasp and squeeze
     derived by DataGen (module docstring). ``grasp_type`` / ``part``: the instructed ones (None: each sample's
     own, its realised type by the Reasoner's classifier and its affordance vote). The named part is taken even
     where DataGen's sampler would not pick it for the type (its size window); samples whose type the hand cannot
     do are returned unchanged. ``optim`` / ``states``: DataGen settings over the hand's
-    (``datagen.hand_settings``)."""
+    (``datagen.hand_settings``). Also returns each sample's final energy terms (term -> (B,); NaN where a
+    sample was not optimised or its configuration has no such term) and its configuration's active-finger count
+    (0 where not optimised): the grasp critic's inputs (``graspnet.critic``)."""
     from ..datagen.configuration import f_config
     from ..datagen.hand_settings import optim_config, states_config
     from ..datagen.optimize import optimise
@@ -136,9 +149,11 @@ def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
     from ..errors import OmniDexError
     from ..hands.rotation import quat_wxyz_to_rotmat
 
-    if steps <= 0 or not len(grasps.grasp):
-        return grasps
     B = len(grasps.grasp)
+    energies: dict[str, np.ndarray] = {}
+    active = np.zeros(B, np.int64)
+    if steps <= 0 or not B:
+        return grasps, energies, active
     if grasp_type is not None:
         from ..taxonomy import GraspType, get_grasp_type
 
@@ -168,7 +183,10 @@ def optimise_from(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps
         batch = derive_states(hand, asset, res, scfg)
         for dst, src in zip(out, (batch.pregrasp, batch.grasp, batch.squeeze)):
             dst[rows] = src.to(dst.dtype)
-    return DecodedGrasps(*out)
+        for k, v in res.energies.items():
+            energies.setdefault(k, np.full(B, np.nan))[idx] = v.detach().double().cpu().numpy()
+        active[idx] = len(config.active_fingers)
+    return DecodedGrasps(*out), energies, active
 
 
 def _near_fingers(hand: "HandModel", qpos: torch.Tensor, pts: torch.Tensor, within: float) -> list[tuple[str, ...]]:

@@ -5,6 +5,8 @@ use them check GraspNet's plumbing (rows, splits, training, resume, the CLI), no
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
 from omnidex_core.dataset import DatasetStore
@@ -21,7 +23,10 @@ DESCRIPTIONS = [
 ]
 
 
-def write_dataset(root, *, reasoning: bool = True, per_object: int = 6, hand_name: str = "leap", seed: int = 0):
+def write_dataset(root, *, reasoning: bool = True, per_object: int = 6, hand_name: str = "leap", seed: int = 0,
+                  held=None, energies=None):
+    """``held(i)``: whether grasp ``i`` of an object holds (default: all but the last); ``energies(i, held)``: its
+    final energy terms (default: none recorded)."""
     from omnidex_core.plugins import registry
     from omnidex_core.sim.validate import validation_schema
 
@@ -45,6 +50,7 @@ def write_dataset(root, *, reasoning: bool = True, per_object: int = 6, hand_nam
             part = "handle" if (obj.startswith("mug") and kind == 0) else "body"
             fingers = ["thumb", "index"] if kind == 0 else ["thumb", "index", "middle", "ring"]
             gid = f"{obj}|t{kind}|b000/{i}"
+            ok = bool(held(i)) if held else i != per_object - 1
             grasps.append({"grasp_id": gid, "unit": f"{obj}|u", "hand": hand_name, "object": obj,
                            "object_category": obj.split("_")[0], "object_scale": 1.0, "pregrasp_qpos": pre,
                            "grasp_qpos": grasp, "squeeze_qpos": sq, "feix_id": 9 if kind == 0 else 1,
@@ -53,9 +59,10 @@ def write_dataset(root, *, reasoning: bool = True, per_object: int = 6, hand_nam
                            "intended_links": [], "intended_part": part, "intended_affordance": "",
                            "contact_links": [], "contact_fingers": fingers, "palm_contact": kind == 1,
                            "part_contact_counts": "{}", "affordance_vote": part, "fingers_match": True,
-                           "affordance_match": True, "energies": "{}", "max_penetration_m": 0.001,
+                           "affordance_match": True,
+                           "energies": json.dumps(energies(i, ok)) if energies else "{}", "max_penetration_m": 0.001,
                            "method": "test", "seed": 0})
-            val.append({"grasp_id": gid, "protocol": "fc", "sim": "mujoco", "success": i != per_object - 1,
+            val.append({"grasp_id": gid, "protocol": "fc", "sim": "mujoco", "success": ok,
                         "prefilter_passed": True})
             o = obj.split("_")[0]
             rsn.append({"grasp_id": gid, "backend": "test", "model": "", "agents": "", "coarse": "precision"
