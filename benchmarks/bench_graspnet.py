@@ -10,7 +10,8 @@ The time per grasp is the wall time of ``infer.generate`` (encode the cloud and 
 batch with classifier-free guidance: 2 x batch rows per step, decode the poses) over the batch size, best of
 ``--repeats`` after one warm-up. Target (the GraspNet issue): <= 20 ms per grasp. Refinement (``infer.refine``:
 DataGen's optimiser for ``--refine`` steps from ``--refine-n`` samples, then DataGen's pregrasp and squeeze) is
-timed once on the same cloud and reported, without a target.
+timed once on the same cloud and reported, without a target, and so is the grasp critic's scoring of the refined
+samples (``infer.critic_scores``: their realised semantics and the MLP), which ``--candidates`` adds.
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ def main() -> int:
     torch.set_num_threads(args.threads)
     from omnidex_core.graspnet import REFINE_STEPS, default_checkpoint
     from omnidex_core.graspnet.encoders import point_encoder
-    from omnidex_core.graspnet.infer import generate, object_cloud, refine
+    from omnidex_core.graspnet.infer import generate, object_cloud
     from omnidex_core.graspnet.model import GraspDiffusion, ModelConfig
     from omnidex_core.graspnet.pose import PoseCodec
     from omnidex_core.graspnet.train import load_checkpoint
@@ -93,12 +94,26 @@ def main() -> int:
         print(f"  encoder {name:9s} {1000 * (time.perf_counter() - t0) / 16:6.2f} ms per {len(cloud)}-point cloud "
               "(batch 16)")
     if args.refine > 0:
+        from omnidex_core.graspnet.critic import default_critic, load_critic
+        from omnidex_core.graspnet.infer import critic_scores
+        from omnidex_core.graspnet.refine import instructed_part, instructed_type, optimise_with_energies
+
         grasps = generate(model, codec, cloud, text, args.refine_n, steps=args.steps)
         t0 = time.perf_counter()
-        refine(hand, grasps, cloud=cloud, asset=asset, text=text, steps=args.refine)
+        out, energies, active = optimise_with_energies(hand, asset, grasps, grasp_type=instructed_type(text),
+                                                       part=instructed_part(text, asset), steps=args.refine)
         sec = (time.perf_counter() - t0) / args.refine_n
         print(f"  refine {args.refine} steps: {sec:.2f} s per grasp ({args.refine_n} samples in one call)")
         figures.append(Figure("graspnet", f"refine {args.refine} steps: s / grasp", f"{sec:.2f}"))
+        critic_file = default_critic(hand.name)
+        if critic_file.is_file():
+            critic = load_critic(critic_file, hand=hand.name)[0]
+            t0 = time.perf_counter()
+            critic_scores(hand, asset, out, energies, active, critic)
+            ms = 1000 * (time.perf_counter() - t0) / args.refine_n
+            print(f"  grasp critic (semantics + MLP): {ms:.1f} ms per refined grasp; --candidates k costs k x "
+                  "(refine + critic) per returned grasp")
+            figures.append(Figure("graspnet", "grasp critic: ms / refined grasp", f"{ms:.1f}"))
     write_figures(args, figures)
     return 0
 
