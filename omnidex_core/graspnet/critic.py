@@ -30,7 +30,6 @@ import torch
 from torch import nn
 
 from ..errors import CheckpointError, GraspNetError
-from ..fileio import atomic_target
 from ..stats import auc
 
 __all__ = ["TERMS", "FEATURES", "CRITIC_FORMAT", "GraspCritic", "features", "dataset_examples", "train_critic",
@@ -184,28 +183,22 @@ def train_critic(datasets: Sequence[str | os.PathLike[str]], hand: str, *, epoch
 
 
 def save_critic(path: str | os.PathLike[str], critic: GraspCritic, info: Mapping[str, Any]) -> None:
-    with atomic_target(Path(path)) as tmp:
-        torch.save({"format": CRITIC_FORMAT, "version": 1, "hand": info["hand"], "features": list(FEATURES),
-                    "hidden": critic.hidden, "state_dict": {k: v.detach().cpu() for k, v in critic.state_dict().items()},
-                    "info": dict(info)}, tmp)
+    """``critic`` and its ``info`` (``train_critic``'s) to ``path``, atomically."""
+    from .train import save_model_file
+
+    weights = {k: v.detach().cpu() for k, v in critic.state_dict().items()}
+    save_model_file({"format": CRITIC_FORMAT, "version": 1, "hand": info["hand"], "features": list(FEATURES),
+                     "hidden": critic.hidden, "state_dict": weights, "info": dict(info)}, Path(path))
 
 
 def load_critic(path: str | os.PathLike[str], hand: str | None = None) -> tuple[GraspCritic, dict[str, Any]]:
     """A critic file's model and info; ``CheckpointError`` if it is not one, was made for other features or
     for a hand other than ``hand``."""
-    path = Path(path)
-    if not path.is_file():
-        raise CheckpointError(f"{path}: no such critic")
-    try:
-        ck = torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as exc:
-        raise CheckpointError(f"{path}: not a readable critic ({type(exc).__name__}: {exc})") from None
-    if not isinstance(ck, dict) or ck.get("format") != CRITIC_FORMAT:
-        raise CheckpointError(f"{path}: not an OmniDex grasp critic (omnidex graspnet critic)")
+    from .train import read_model_file
+
+    ck = read_model_file(path, CRITIC_FORMAT, "critic", "an OmniDex grasp critic (omnidex graspnet critic)", hand)
     if tuple(ck["features"]) != FEATURES:
         raise CheckpointError(f"{path}: a critic of other features ({', '.join(ck['features'])})")
-    if hand is not None and ck["hand"] != hand:
-        raise CheckpointError(f"{path}: critic for hand {ck['hand']!r}, not {hand!r}")
     critic = GraspCritic(len(FEATURES), int(ck["hidden"]))
     critic.load_state_dict(ck["state_dict"])
     return critic.eval(), dict(ck.get("info", {}))

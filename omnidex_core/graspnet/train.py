@@ -38,7 +38,7 @@ from .model import GraspDiffusion, ModelConfig, make_scheduler
 from .pose import PoseCodec
 
 __all__ = ["TrainConfig", "train", "save_checkpoint", "load_checkpoint", "batch_tensors", "CHECKPOINT_FORMAT",
-           "state_path", "log_path"]
+           "state_path", "log_path", "read_model_file", "save_model_file"]
 
 CHECKPOINT_FORMAT = "omnidex-graspnet-checkpoint"
 
@@ -65,7 +65,8 @@ def log_path(ckpt: Path) -> Path:
     return ckpt.with_name(ckpt.name + ".log.jsonl")
 
 
-def _atomic_save(obj: Any, path: Path) -> None:
+def save_model_file(obj: Any, path: Path) -> None:
+    """``torch.save`` to ``path`` atomically (a crash leaves the previous file or none)."""
     with atomic_target(path) as tmp:
         torch.save(obj, tmp)
 
@@ -95,26 +96,34 @@ def batch_tensors(data: GraspNetData, df, idx: np.ndarray, codec: PoseCodec, g: 
 
 
 def save_checkpoint(path: Path, model: GraspDiffusion, codec: PoseCodec, info: dict[str, Any]) -> None:
-    _atomic_save({"format": CHECKPOINT_FORMAT, "version": 1, "hand": codec.hand,
+    save_model_file({"format": CHECKPOINT_FORMAT, "version": 1, "hand": codec.hand,
                   "model_config": model.cfg.model_dump(), "codec": codec.to_json(),
                   "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()}, "info": info}, path)
+
+
+def read_model_file(path: str | os.PathLike[str], fmt: str, what: str, kind: str, hand: str | None = None
+                    ) -> dict[str, Any]:
+    """The dict a model file of format ``fmt`` holds (a checkpoint, a critic); ``CheckpointError`` naming the
+    file if it is missing (``no such {what}``), unreadable, not ``kind``, or for a hand other than ``hand``."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"{path}: no such {what}")
+    try:
+        ck = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:
+        raise CheckpointError(f"{path}: not a readable {what} ({type(exc).__name__}: {exc})") from None
+    if not isinstance(ck, dict) or ck.get("format") != fmt:
+        raise CheckpointError(f"{path}: not {kind}")
+    if hand is not None and ck["hand"] != hand:
+        raise CheckpointError(f"{path}: {what} for hand {ck['hand']!r}, not {hand!r}")
+    return ck
 
 
 def load_checkpoint(path: str | os.PathLike[str], hand: str | None = None, device: str = "cpu"
                     ) -> tuple[GraspDiffusion, PoseCodec, dict[str, Any]]:
     """A checkpoint's model (eval mode), pose codec and info; ``CheckpointError`` if it is not one, or is for a
     hand other than ``hand``."""
-    path = Path(path)
-    if not path.is_file():
-        raise CheckpointError(f"{path}: no such checkpoint")
-    try:
-        ck = torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as exc:
-        raise CheckpointError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc})") from None
-    if not isinstance(ck, dict) or ck.get("format") != CHECKPOINT_FORMAT:
-        raise CheckpointError(f"{path}: not an OmniDex GraspNet checkpoint")
-    if hand is not None and ck["hand"] != hand:
-        raise CheckpointError(f"{path}: checkpoint for hand {ck['hand']!r}, not {hand!r}")
+    ck = read_model_file(path, CHECKPOINT_FORMAT, "checkpoint", "an OmniDex GraspNet checkpoint", hand)
     mc = dict(ck["model_config"])
     mc.setdefault("loss_weights", {})  # written before the weights existed: trained with the uniform loss
     cfg = ModelConfig.model_validate(mc)
@@ -232,7 +241,7 @@ def train(data_dir: str | os.PathLike[str], hand_name: str, out: str | os.PathLi
                 "seed": cfg.seed, "train_config": cfg.model_dump(), "log": log,
                 "objects": data.meta.get("objects", {}), "rows": data.meta.get("rows", {})}
         save_checkpoint(out, ema, codec, info)
-        _atomic_save({"identity": identity, "model": model.state_dict(), "ema": ema.state_dict(),
+        save_model_file({"identity": identity, "model": model.state_dict(), "ema": ema.state_dict(),
                       "opt": opt.state_dict(), "sched": sched.state_dict(), "epoch": epoch + 1, "log": log}, sp)
         atomic_write_text(log_path(out), "".join(json.dumps(r) + "\n" for r in log))
     if start >= cfg.epochs and not out.is_file():

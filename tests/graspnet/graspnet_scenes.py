@@ -79,3 +79,21 @@ def write_dataset(root, *, reasoning: bool = True, per_object: int = 6, hand_nam
         if reasoning:
             store.write_unit("reasoning", unit, rsn)
     return store
+
+
+def run_cli(*args):
+    """``omnidex ARGS`` in-process (typer's runner); arguments stringified."""
+    from typer.testing import CliRunner
+
+    from omnidex_core.cli.main import app
+
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def one_line_error(res, *needles):
+    """The run failed with exit status 2 and one line ``error: ...`` that contains every needle."""
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error:"), res.output
+    for n in needles:
+        assert n in lines[0], (n, lines[0])

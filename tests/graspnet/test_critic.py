@@ -6,14 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-from typer.testing import CliRunner
 
-from omnidex_core.cli.main import app
 from omnidex_core.errors import CheckpointError, GraspNetError
 from omnidex_core.graspnet.critic import (FEATURES, TERMS, default_critic, features, load_critic, save_critic,
                                           train_critic)
 
-from graspnet_scenes import write_dataset
+from graspnet_scenes import one_line_error, run_cli, write_dataset
 
 
 def _energies(i: int, held: bool) -> dict:
@@ -122,28 +120,17 @@ def test_refine_ranked_keeps_the_critics_best(learnable):
         refine_ranked(hand, raw, asset=asset, critic=critic, keep=2, text=text, steps=0)
 
 
-def _run(*args):
-    return CliRunner().invoke(app, [str(a) for a in args])
-
-
-def _one_line_error(res, *needles):
-    assert res.exit_code == 2, res.output
-    lines = [ln for ln in res.output.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error:"), res.output
-    for n in needles:
-        assert n in lines[0], (n, lines[0])
-
 
 def test_critic_cli(learnable, tmp_path):
     out = tmp_path / "c.pt"
-    res = _run("graspnet", "critic", learnable, "--hand", "leap", "--out", out, "--epochs", 5, "--json")
+    res = run_cli("graspnet", "critic", learnable, "--hand", "leap", "--out", out, "--epochs", 5, "--json")
     assert res.exit_code == 0, res.output
     assert load_critic(out, hand="leap")[1]["examples"] == 48
-    _one_line_error(_run("graspnet", "critic", tmp_path / "nope", "--hand", "leap", "--out", tmp_path / "d.pt"),
-                    "nope")
-    _one_line_error(_run("graspnet", "critic", learnable, "--hand", "robotiq_9000", "--out", tmp_path / "d.pt"),
-                    "robotiq_9000")
-    _one_line_error(_run("graspnet", "critic", learnable, "--hand", "leap", "--out", tmp_path / "d.txt"), "--out")
+    one_line_error(run_cli("graspnet", "critic", tmp_path / "nope", "--hand", "leap", "--out", tmp_path / "d.pt"),
+                   "nope")
+    one_line_error(run_cli("graspnet", "critic", learnable, "--hand", "robotiq_9000", "--out", tmp_path / "d.pt"),
+                   "robotiq_9000")
+    one_line_error(run_cli("graspnet", "critic", learnable, "--hand", "leap", "--out", tmp_path / "d.txt"), "--out")
     assert not (tmp_path / "d.pt").exists()
 
 
@@ -153,7 +140,7 @@ def test_candidates_need_a_surface_and_refinement(tmp_path, tiny_checkpoint):
     p.write_text("ply\nformat ascii 1.0\nelement vertex 50\nproperty float x\nproperty float y\nproperty float z\n"
                  "end_header\n" + "".join(f"{x} {y} {z}\n" for x, y, z in pts))
     text = "pinch the mug's handle with thumb and index finger"
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", text, "--candidates", 2),
-                    "--candidates")
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", text,
-                         "--candidates", 2, "--refine", 0), "--candidates")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", text,
+                           "--candidates", 2), "--candidates")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", text,
+                           "--candidates", 2, "--refine", 0), "--candidates")

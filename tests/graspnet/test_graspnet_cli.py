@@ -6,29 +6,16 @@ import json
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
-from omnidex_core.cli.main import app
+from graspnet_scenes import one_line_error, run_cli
 
 TEXT = "pinch the mug's handle with thumb and index finger"
 
 
-def _run(*args):
-    return CliRunner().invoke(app, [str(a) for a in args])
-
-
-def _one_line_error(res, *needles):
-    assert res.exit_code == 2, res.output
-    lines = [ln for ln in res.output.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error:"), res.output
-    for n in needles:
-        assert n in lines[0], (n, lines[0])
-
-
 def test_grasp_json_and_out(tmp_path, tiny_checkpoint):
     out = tmp_path / "g.json"
-    res = _run("grasp", "--hand", "leap", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", TEXT,
-               "--n", 3, "--refine", 2, "--out", out, "--json")
+    res = run_cli("grasp", "--hand", "leap", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", TEXT,
+                  "--n", 3, "--refine", 2, "--out", out, "--json")
     assert res.exit_code == 0, res.output
     doc = json.loads(res.output)
     assert set(doc["instructed_fingers"]) == {"thumb", "index"} and len(doc["grasps"]) == 3
@@ -50,62 +37,62 @@ def _ply(path, pts):
 def test_grasp_from_points(tmp_path, tiny_checkpoint):
     rng = np.random.default_rng(0)
     p = _ply(tmp_path / "c.ply", rng.normal(scale=0.03, size=(200, 3)))
-    res = _run("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", TEXT, "--n", 2, "--json")
+    res = run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", TEXT, "--n", 2, "--json")
     assert res.exit_code == 0, res.output
     assert len(json.loads(res.output)["grasps"]) == 2
 
 
 def test_unknown_hand(tiny_checkpoint):
-    _one_line_error(_run("grasp", "--hand", "robotiq_9000", "--object", "mug_000", "--text", TEXT),
-                    "unknown hand 'robotiq_9000'", "leap")
+    one_line_error(run_cli("grasp", "--hand", "robotiq_9000", "--object", "mug_000", "--text", TEXT),
+                   "unknown hand 'robotiq_9000'", "leap")
 
 
 def test_checkpoint_of_another_hand(tiny_checkpoint):
-    _one_line_error(_run("grasp", "--hand", "dlr_hit2", "--checkpoint", tiny_checkpoint, "--object", "mug_000",
-                         "--text", TEXT), str(tiny_checkpoint), "'leap'", "'dlr_hit2'")
+    one_line_error(run_cli("grasp", "--hand", "dlr_hit2", "--checkpoint", tiny_checkpoint, "--object", "mug_000",
+                           "--text", TEXT), str(tiny_checkpoint), "'leap'", "'dlr_hit2'")
 
 
 def test_not_a_checkpoint(tmp_path):
     bad = tmp_path / "x.pt"
     bad.write_bytes(b"not a checkpoint")
-    _one_line_error(_run("grasp", "--checkpoint", bad, "--object", "mug_000", "--text", TEXT), str(bad))
+    one_line_error(run_cli("grasp", "--checkpoint", bad, "--object", "mug_000", "--text", TEXT), str(bad))
 
 
 @pytest.mark.parametrize("text", ["", "   "])
 def test_empty_text(tiny_checkpoint, text):
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", text),
-                    "--text", "empty")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--object", "mug_000", "--text", text),
+                   "--text", "empty")
 
 
 def test_empty_and_nan_clouds(tmp_path, tiny_checkpoint):
     empty = _ply(tmp_path / "e.ply", np.zeros((0, 3)))
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--points", empty, "--text", TEXT),
-                    str(empty))
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", empty, "--text", TEXT),
+                   str(empty))
     pts = np.random.default_rng(0).normal(scale=0.03, size=(50, 3))
     pts[3, 1] = np.nan
     nan = _ply(tmp_path / "n.ply", pts)
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--points", nan, "--text", TEXT),
-                    str(nan), "NaN")
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--points", tmp_path / "missing.ply",
-                         "--text", TEXT), "missing.ply")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", nan, "--text", TEXT),
+                   str(nan), "NaN")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", tmp_path / "missing.ply",
+                           "--text", TEXT), "missing.ply")
 
 
 def test_one_source_and_validate_needs_a_surface(tmp_path, tiny_checkpoint):
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--text", TEXT), "--object")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--text", TEXT), "--object")
     p = _ply(tmp_path / "c.ply", np.random.default_rng(0).normal(scale=0.03, size=(50, 3)))
-    _one_line_error(_run("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", TEXT, "--validate"),
-                    "--validate")
+    one_line_error(run_cli("grasp", "--checkpoint", tiny_checkpoint, "--points", p, "--text", TEXT, "--validate"),
+                   "--validate")
 
 
 def test_train_bad_input(tmp_path, tiny_data):
-    _one_line_error(_run("graspnet", "train", tiny_data, "--hand", "nohand", "--out", tmp_path / "x.pt"),
-                    "unknown hand")
-    _one_line_error(_run("graspnet", "train", tiny_data, "--hand", "dlr_hit2", "--out", tmp_path / "x.pt"),
-                    "'leap'", "'dlr_hit2'")
-    _one_line_error(_run("graspnet", "train", tmp_path, "--hand", "leap", "--out", tmp_path / "x.pt"),
-                    "graspnet data")
+    one_line_error(run_cli("graspnet", "train", tiny_data, "--hand", "nohand", "--out", tmp_path / "x.pt"),
+                   "unknown hand")
+    one_line_error(run_cli("graspnet", "train", tiny_data, "--hand", "dlr_hit2", "--out", tmp_path / "x.pt"),
+                   "'leap'", "'dlr_hit2'")
+    one_line_error(run_cli("graspnet", "train", tmp_path, "--hand", "leap", "--out", tmp_path / "x.pt"),
+                   "graspnet data")
     for bad in ("wrist=2", "translation=x", "translation=-1",
                 "translation=0,rotation=0,joints=0,squeeze=0,pregrasp=0,backoff=0"):
-        _one_line_error(_run("graspnet", "train", tiny_data, "--hand", "leap", "--out", tmp_path / "x.pt",
-                             "--loss-weights", bad), "--loss-weights")
+        one_line_error(run_cli("graspnet", "train", tiny_data, "--hand", "leap", "--out", tmp_path / "x.pt",
+                               "--loss-weights", bad), "--loss-weights")
     assert not (tmp_path / "x.pt").exists()
