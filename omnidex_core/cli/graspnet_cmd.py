@@ -100,8 +100,8 @@ def attach(app: typer.Typer) -> None:
                                               "config's encoders.pointcloud)."),
         d_model: int = typer.Option(128, "--width", min=16, max=1024, help="Transformer width."),
         layers: int = typer.Option(4, "--layers", min=1, max=24),
-        prediction: str = typer.Option("epsilon", "--prediction", help="epsilon (the noise) | sample (the clean "
-                                       "pose)"),
+        prediction: str = typer.Option("sample", "--prediction", help="sample (the clean pose; it held more often "
+                                       "than epsilon on the same rows) | epsilon (the noise)"),
         weights: Optional[str] = typer.Option(None, "--loss-weights", help="Weights of pose slices in the loss "
                                               "(1 for those not named; default: graspnet.LOSS_WEIGHTS, "
                                               "translation=10,rotation=4,joints=2; 'uniform': all 1)."),

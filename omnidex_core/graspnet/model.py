@@ -47,8 +47,9 @@ class ModelConfig(BaseModel):
     text_dim: int = 384
     p_uncond: float = Field(0.15, ge=0, le=1, description="training rows whose text is replaced by the null text")
     train_timesteps: int = 100
-    prediction: Literal["epsilon", "sample"] = Field("epsilon", description="what the network predicts: the noise "
-                                                     "(DDPM's epsilon) or the clean pose (x0, as DexGYS)")
+    prediction: Literal["epsilon", "sample"] = Field("sample", description="what the network predicts: the clean "
+                                                     "pose (x0, as DexGYS; the shipped models) or the noise "
+                                                     "(DDPM's epsilon)")
     beta_schedule: str = "linear"
     beta_end: float = Field(0.1, description="with 100 steps: alphas_cumprod[-1] = 0.006 (the cosine schedule's "
                             "2e-7 makes the first sampling steps divide the noise error by 5e-4)")

@@ -47,11 +47,12 @@ def test_codec_round_trip_and_layout(leap):
                               atol=1e-9)
 
 
+@pytest.mark.parametrize("prediction", ["epsilon", "sample"])
 @pytest.mark.parametrize("sampler", ["ddim", "dpm"])
-def test_scheduler_round_trip(sampler):
-    """Noise a pose to the last training step with the DDPM scheduler; a 10-step sampler fed the exact noise
-    comes back to it."""
-    cfg = ModelConfig(hand="leap", pose_dim=60)
+def test_scheduler_round_trip(sampler, prediction):
+    """Noise a pose to the last training step with the DDPM scheduler; a 10-step sampler fed the exact noise (or
+    the exact clean pose, for a clean-pose model) comes back to it."""
+    cfg = ModelConfig(hand="leap", pose_dim=60, prediction=prediction)
     ddpm = make_scheduler("ddpm", cfg)
     x0 = torch.rand(5, 60, dtype=torch.float64) * 2 - 1
     noise = torch.randn(5, 60, dtype=torch.float64)
@@ -65,7 +66,7 @@ def test_scheduler_round_trip(sampler):
     for t in sch.timesteps:
         a = ab[int(t)]
         eps = (x - a.sqrt() * x0) / (1 - a).sqrt()  # the exact noise of the current sample
-        x = sch.step(eps, t, x).prev_sample
+        x = sch.step(eps if prediction == "epsilon" else x0, t, x).prev_sample
     assert torch.allclose(x, x0, atol=1e-4)
 
 
