@@ -40,6 +40,7 @@ def test_eval_cli(tiny_checkpoint, tiny_data):
     assert res.exit_code == 0, res.output
     doc = json.loads(res.output)
     assert doc["objects"] == ["cup_000"] and set(doc["methods"]) == set(METHODS)
+    assert doc["candidates"] == 4  # the default: 4 x 2 refined per method, the critic's best 2 kept
     for m in ("graspnet", "no_text", "retrieval"):
         s = doc["methods"][m]
         assert s["trials"] == 2 and 0 <= s["gsr"] <= 1 and "acc_fc_success" in s and s["diversity"] is not None
@@ -61,6 +62,8 @@ def test_shipped_leap_checkpoint():
     model, codec, info = load_checkpoint(ck, hand="leap")
     assert codec.dim == 60 and info["epochs"] >= 1
     assert not set(info["objects"]["train"]) & set(info["objects"]["test"])  # held-out objects stay held out
+    # built from >= 10,000 validated grasps on >= 20 objects (train + validation rows; the test objects apart)
+    assert info["rows"]["train"] + info["rows"]["val"] >= 10000 and len(info["objects"]["train"]) >= 20
 
 
 def test_instructed_fingers():
