@@ -43,8 +43,8 @@ def attach(app: typer.Typer) -> None:
                                    "and squeeze (with --points: energy steps on the points). 0: none."),
         candidates: Optional[int] = typer.Option(None, "--candidates", min=1, max=64, help="Samples per returned "
                                                  f"grasp: k x n refined, the n the grasp critic rates likeliest "
-                                                 f"to hold kept (default {CANDIDATES} with --object / --mesh and "
-                                                 "--refine > 0, else 1)."),
+                                                 f"to hold kept (default {CANDIDATES} with --object / --mesh, "
+                                                 "--refine > 0 and a critic for the hand, else 1)."),
         critic: Optional[Path] = typer.Option(None, "--critic", help="Grasp critic for --candidates (default: "
                                               "the one shipped for the hand)."),
         validate: bool = typer.Option(False, "--validate", help="Run the fc protocol in the simulator."),

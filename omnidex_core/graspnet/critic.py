@@ -127,8 +127,9 @@ def dataset_examples(datasets: Sequence[str | os.PathLike[str]], hand: str, sim:
 def _fit(x: np.ndarray, y: np.ndarray, *, epochs: int, seed: int, hidden: int = 64, batch: int = 256,
          lr: float = 1e-3, weight_decay: float = 1e-3) -> GraspCritic:
     g = torch.Generator().manual_seed(seed)
-    torch.manual_seed(seed)
-    critic = GraspCritic(x.shape[1], hidden)
+    with torch.random.fork_rng(devices=[]):  # seeded initial weights, the caller's global RNG left as it was
+        torch.manual_seed(seed)
+        critic = GraspCritic(x.shape[1], hidden)
     critic.mean.copy_(torch.as_tensor(x.mean(0)))
     sd = x.std(0)
     critic.std.copy_(torch.as_tensor(np.where(sd > 1e-6, sd, 1.0)))  # a constant feature: not scaled up

@@ -109,16 +109,25 @@ def refine(hand: "HandModel", grasps: DecodedGrasps, *, cloud: np.ndarray, asset
     ``fingers``), the squeeze and pregrasp kept from the samples. ``steps``: default
     ``graspnet.REFINE_STEPS``."""
     from . import REFINE_STEPS
-    from .refine import instructed_part, instructed_type, optimise_from, refine_on_points
+    from .refine import refine_on_points
 
     steps = REFINE_STEPS if steps is None else steps
     if steps <= 0:
         return grasps
     if asset is None:
         return refine_on_points(hand, grasps, cloud=cloud, fingers=fingers, steps=steps)
+    return _optimise_instructed(hand, asset, grasps, text, steps, seed)[0]
+
+
+def _optimise_instructed(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, text: str | None,
+                         steps: int, seed: int):
+    """DataGen's optimiser from the samples under the type and part ``text`` names (each sample's own where it
+    names none): ``refine.optimise_with_energies``'s grasps, energies and active-finger counts."""
+    from .refine import instructed_part, instructed_type, optimise_with_energies
+
     t = instructed_type(text) if text else None
     p = instructed_part(text, asset) if text else None
-    return optimise_from(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
+    return optimise_with_energies(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
 
 
 def critic_scores(hand: "HandModel", asset: "ObjectAsset", grasps: DecodedGrasps, energies: dict[str, np.ndarray],
@@ -141,15 +150,12 @@ def refine_ranked(hand: "HandModel", grasps: DecodedGrasps, *, asset: "ObjectAss
     rates likeliest to hold, best first, with the critic's probabilities. Sampling ``k * keep`` candidates and
     keeping ``keep`` is the ``--candidates k`` of ``omnidex grasp`` and ``graspnet eval``."""
     from . import REFINE_STEPS
-    from .refine import instructed_part, instructed_type, optimise_with_energies
 
     steps = REFINE_STEPS if steps is None else steps
     if steps <= 0:
         raise GraspNetError("ranking by the critic needs refinement (--refine > 0): it reads the optimiser's "
                             "final energies")
-    t = instructed_type(text) if text else None
-    p = instructed_part(text, asset) if text else None
-    out, energies, active = optimise_with_energies(hand, asset, grasps, grasp_type=t, part=p, steps=steps, seed=seed)
+    out, energies, active = _optimise_instructed(hand, asset, grasps, text, steps, seed)
     score = critic_scores(hand, asset, out, energies, active, critic)
     order = torch.as_tensor(np.argsort(-score, kind="stable")[:keep].copy())
     return DecodedGrasps(*(x[order] for x in out)), score[order.numpy()]
