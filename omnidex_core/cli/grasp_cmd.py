@@ -8,7 +8,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from ..graspnet import CANDIDATES, REFINE_STEPS
+from ..graspnet import CANDIDATES, GUIDANCE, REFINE_STEPS, SAMPLER_STEPS
 from ._common import UsageError, check_output_file, console, print_json
 
 
@@ -55,8 +55,8 @@ def attach(app: typer.Typer) -> None:
         top: int = typer.Option(4, "--top", min=1, max=16, help="Grasps in the render."),
         checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="GraspNet checkpoint (default: the "
                                                   "one shipped for the hand)."),
-        steps: int = typer.Option(10, "--steps", min=1, max=1000, help="Sampler steps."),
-        guidance: float = typer.Option(2.0, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
+        steps: int = typer.Option(SAMPLER_STEPS, "--steps", min=1, max=1000, help="Sampler steps."),
+        guidance: float = typer.Option(GUIDANCE, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
         sampler: str = typer.Option("ddim", "--sampler", help="ddim | dpm (DPM-Solver++)."),
         sim: str = typer.Option("mujoco", "--sim", help="Simulator for --validate."),
         seed: int = typer.Option(0, "--seed"),

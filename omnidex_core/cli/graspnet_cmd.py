@@ -9,7 +9,7 @@ from typing import Optional
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from ..graspnet import CANDIDATES, REFINE_STEPS
+from ..graspnet import CANDIDATES, GUIDANCE, REFINE_STEPS
 from ._common import UsageError, check_output_dir, check_output_file, console, err_console, print_json
 
 DEVICES = ("cpu", "cuda")
@@ -201,7 +201,7 @@ def attach(app: typer.Typer) -> None:
                                               "for the hand)."),
         methods: str = typer.Option(",".join(("graspnet", "no_text", "retrieval", "datagen")), "--methods"),
         sim: str = typer.Option("mujoco", "--sim"),
-        guidance: float = typer.Option(2.0, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
+        guidance: float = typer.Option(GUIDANCE, "--guidance", min=0.0, max=20.0, help="Classifier-free guidance."),
         seed: int = typer.Option(0, "--seed"),
         markdown: bool = typer.Option(False, "--markdown", help="Print the table as Markdown."),
         json_: bool = typer.Option(False, "--json", help="Machine-readable result."),

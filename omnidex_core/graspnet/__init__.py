@@ -16,7 +16,7 @@ Heavy modules (torch, diffusers, sentence-transformers) load on first use.
 from __future__ import annotations
 
 __all__ = ["PointCloudEncoder", "TextEncoder", "TextEncoding", "PoseCodec", "GraspDiffusion", "ModelConfig",
-           "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS", "CANDIDATES"]
+           "default_checkpoint", "REFINE_STEPS", "LOSS_WEIGHTS", "CANDIDATES", "GUIDANCE", "SAMPLER_STEPS"]
 
 #: DataGen optimiser steps from a sample (``--refine``): twice DataGen's own 300, as the samples start farther
 #: from a grasp than its sampler's poses (on 240 held-out trials, a model trained with the uniform loss: GSR 0.45
@@ -32,6 +32,15 @@ LOSS_WEIGHTS = {"translation": 10.0, "rotation": 4.0, "joints": 2.0}
 #: Candidates per returned grasp (``--candidates``): ``k * n`` samples are refined and the ``n`` the grasp critic
 #: (``critic.py``) rates likeliest to hold are kept
 CANDIDATES = 4
+
+#: Denoising steps of the sampler (``--steps``; DDIM or DPM-Solver++)
+SAMPLER_STEPS = 10
+
+#: Classifier-free guidance w (``--guidance``): the prediction is ``out_u + (1 + w) (out_c - out_u)``. Stronger
+#: guidance pushes the samples past the instruction's grasps. Refined samples that held in MuJoCo, on the 40
+#: held-out test rows ``graspnet eval --rows 60 --seed 1`` leaves out (8 each; docs/graspnet.md): 0.72 / 0.74 /
+#: 0.70 / 0.67 at w = 0.5 / 1 / 2 / 3 for a 32-epoch LEAP model, 0.77 / 0.69 at 1 / 2 for the shipped one
+GUIDANCE = 1.0
 
 _LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
          "PoseCodec": ".pose", "GraspDiffusion": ".model", "ModelConfig": ".model"}

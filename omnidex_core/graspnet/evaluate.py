@@ -41,6 +41,7 @@ import torch
 
 from ..errors import GraspNetError
 from ..stats import wilson
+from . import GUIDANCE, SAMPLER_STEPS
 from .data import load_data
 from .pose import DecodedGrasps, PoseCodec
 
@@ -116,7 +117,7 @@ def _bbox_centre(asset) -> np.ndarray:
 
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
              rows: int = 40, n: int = 4, refine_steps: int | None = None, sim: str = "mujoco", seed: int = 0,
-             steps: int = 10, guidance: float = 2.0, methods: Sequence[str] = METHODS, candidates: int = 1,
+             steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, methods: Sequence[str] = METHODS, candidates: int = 1,
              critic: str | Path | None = None, progress: Callable[[int, int], None] | None = None
              ) -> dict[str, Any]:
     from ..dataset import DatasetStore

@@ -4,7 +4,7 @@ conditioned by cross-attention on point-cloud tokens and instruction tokens, wit
     model = GraspDiffusion(ModelConfig(hand="leap", pose_dim=codec.dim))
     cond = model.condition(points, texts)                 # Condition: tokens (B, T, d), mask, pooled
     loss = model.loss(x0, cond)                           # DDPM noise-prediction loss (diffusers' DDPMScheduler)
-    x0 = model.sample(cond, steps=10, guidance=2.0)       # DDIM / DPM-Solver++ with classifier-free guidance
+    x0 = model.sample(cond, steps=10, guidance=1.0)       # DDIM / DPM-Solver++ with classifier-free guidance
 
 Blocks (DiT-style): the pose is ``pose_tokens`` tokens; each block runs self-attention among them, cross-
 attention to the condition tokens (points, then text; padding masked), and an MLP, each behind a pre-norm whose
@@ -22,7 +22,7 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 from torch import nn
 
-from . import LOSS_WEIGHTS
+from . import GUIDANCE, LOSS_WEIGHTS, SAMPLER_STEPS
 from .encoders import PointCloudEncoder, TextEncoder, check_points, point_encoder, text_encoder
 
 __all__ = ["ModelConfig", "Condition", "GraspDiffusion", "make_scheduler", "SAMPLERS", "check_loss_weights",
@@ -269,7 +269,7 @@ class GraspDiffusion(nn.Module):
         return (((self(xt, t, cond) - target) ** 2) * self.loss_weight).mean()
 
     @torch.no_grad()
-    def sample(self, cond: Condition, *, steps: int = 10, guidance: float = 2.0, sampler: str = "ddim",
+    def sample(self, cond: Condition, *, steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, sampler: str = "ddim",
                n_point_tokens: int | None = None, generator: torch.Generator | None = None) -> torch.Tensor:
         """One clean pose per condition row (B, pose_dim). ``guidance`` w: 0 = the condition's own text only
         (no guidance pass); w > 0 mixes in the null-text prediction: out_u + (1 + w) (out_c - out_u)."""

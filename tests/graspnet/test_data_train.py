@@ -148,3 +148,18 @@ def test_resume_after_kill_equals_uninterrupted(tmp_path, tiny_data):
     train(tiny_data, "leap", c, cfg.model_copy(update={"seed": cfg.seed + 1}), TINY_MODEL)
     sc = torch.load(c, weights_only=False)["state_dict"]
     assert any(not torch.equal(sc[k], sa["state_dict"][k]) for k in sc if sc[k].is_floating_point())
+
+
+def test_a_finished_run_extends_with_more_epochs(tmp_path, tiny_data):
+    """The rebuild recipe of the shipped model: the same command with a larger --epochs continues from CKPT.state
+    (the first epochs and their log kept, the new ones trained on from the saved weights)."""
+    cfg = TrainConfig(epochs=1, batch=3, eval_batches=1, seed=3)
+    out = tmp_path / "x.pt"
+    first = train(tiny_data, "leap", out, cfg, TINY_MODEL)
+    w1 = torch.load(out, weights_only=False)["state_dict"]
+    longer = train(tiny_data, "leap", out, cfg.model_copy(update={"epochs": 2}), TINY_MODEL)
+    assert longer["epochs"] == 2 and [e["epoch"] for e in longer["log"]] == [1, 2]
+    assert longer["log"][0] == first["log"][0]
+    w2 = torch.load(out, weights_only=False)["state_dict"]
+    assert any(not torch.equal(w1[k], w2[k]) for k in w1 if w1[k].is_floating_point())
+    assert [json.loads(line)["epoch"] for line in log_path(out).read_text().splitlines()] == [1, 2]
