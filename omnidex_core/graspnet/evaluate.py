@@ -117,9 +117,9 @@ def _bbox_centre(asset) -> np.ndarray:
 
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
              rows: int = 40, n: int = 4, refine_steps: int | None = None, sim: str = "mujoco", seed: int = 0,
-             steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, methods: Sequence[str] = METHODS, candidates: int = 1,
-             critic: str | Path | None = None, progress: Callable[[int, int], None] | None = None
-             ) -> dict[str, Any]:
+             steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, methods: Sequence[str] = METHODS,
+             candidates: int = 1, critic: str | Path | None = None,
+             progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     from ..dataset import DatasetStore
     from ..plugins import registry
     from ..sim.validate import dataset_object

@@ -70,8 +70,8 @@ def object_cloud(asset: "ObjectAsset", n_points: int = 1024, seed: int = 0, nois
 
 @torch.no_grad()
 def generate(model: "GraspDiffusion", codec: PoseCodec, cloud: np.ndarray | torch.Tensor, text: str | None,
-             n: int = 16, *, steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, sampler: str = "ddim", seed: int = 0,
-             n_points: int = 1024) -> DecodedGrasps:
+             n: int = 16, *, steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, sampler: str = "ddim",
+             seed: int = 0, n_points: int = 1024) -> DecodedGrasps:
     """``n`` grasps for one cloud and one instruction (None = no language: the null text, no guidance)."""
     pts = check_points(torch.as_tensor(np.asarray(cloud), dtype=torch.float32), "point cloud")[0]
     g = torch.Generator().manual_seed(seed)
