@@ -17,7 +17,8 @@ DEVICES = ("cpu", "cuda")
 
 def _bar(label: str, disable: bool) -> Progress:
     return Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[info]}"),
-                    TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, disable=disable)
+                    TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, disable=disable,
+                    transient=True)  # gone when done, so an error stays the only line
 
 
 def _names(value: str | None, flag: str) -> tuple[str, ...]:
@@ -191,6 +192,8 @@ def attach(app: typer.Typer) -> None:
         objects: Optional[str] = typer.Option(None, "--objects", help="Comma-separated held-out objects "
                                               "(default: the data's test split)."),
         rows: int = typer.Option(40, "--rows", min=1, help="Instructions evaluated (a seeded sample)."),
+        skip_rows: int = typer.Option(0, "--skip-rows", min=0, help="Leave out the first k rows of the seeded "
+                                      "order (those --rows k evaluates): tuning rows apart from an evaluation."),
         n: int = typer.Option(4, "--n", min=1, help="Grasps per instruction and method."),
         refine: int = typer.Option(REFINE_STEPS, "--refine", min=0, help="Steps of DataGen's optimiser from each "
                                    "learned method's grasps (graspnet.refine.optimise_from)."),
@@ -217,6 +220,7 @@ def attach(app: typer.Typer) -> None:
             res = run_eval(ckpt, data, objects=_names(objects, "--objects") or None, rows=rows, n=n,
                            refine_steps=refine, sim=sim, seed=seed, guidance=guidance,
                            methods=_names(methods, "--methods"), candidates=candidates, critic=critic,
+                           skip_rows=skip_rows,
                            progress=lambda d, t: bar.update(task, completed=d, total=t))
         if json_:
             print_json(res)

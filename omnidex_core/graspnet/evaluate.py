@@ -1,8 +1,8 @@
 """Evaluate a GraspNet checkpoint on held-out objects, beside its baselines (the paper's table "Semantic
 information-guided grasping generation").
 
-    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--n 4] [--refine 600] [--candidates 4]
-                                  [--critic F] [--json]
+    omnidex graspnet eval CKPT --data DATA [--objects a,b] [--rows 40] [--skip-rows 0] [--n 4] [--refine 600]
+                                  [--candidates 4] [--critic F] [--json]
 
 Trials: each evaluated row of ``DATA``'s test split (a validated grasp on a held-out object, its instruction the
 first of its descriptions) asks each method for ``n`` grasps on a fresh partial cloud of the object:
@@ -45,7 +45,7 @@ from . import GUIDANCE, SAMPLER_STEPS
 from .data import load_data
 from .pose import DecodedGrasps, PoseCodec
 
-__all__ = ["evaluate", "summarise", "METHODS", "format_table", "markdown_table"]
+__all__ = ["evaluate", "summarise", "pick_rows", "METHODS", "format_table", "markdown_table"]
 
 METHODS = ("graspnet", "no_text", "retrieval", "datagen")
 
@@ -110,6 +110,15 @@ def _align(train_rows, train_centres: dict[str, np.ndarray], centre: np.ndarray)
     return DecodedGrasps(*states)
 
 
+def pick_rows(n_test: int, rows: int, seed: int, skip_rows: int = 0) -> np.ndarray:
+    """The evaluated test rows, sorted: the seeded order's first ``rows`` (all with ``rows`` 0) after its first
+    ``skip_rows`` (the ones ``rows=skip_rows`` evaluates), so tuning rows stay apart from an evaluation's."""
+    if skip_rows >= n_test:
+        raise GraspNetError(f"--skip-rows {skip_rows}: the test split has only {n_test} rows")
+    order = np.random.default_rng(seed).permutation(n_test)
+    return np.sort(order[skip_rows:skip_rows + rows if rows else None])
+
+
 def _bbox_centre(asset) -> np.ndarray:
     lo, hi = asset.bounds
     return (np.asarray(lo) + np.asarray(hi)) / 2
@@ -118,7 +127,7 @@ def _bbox_centre(asset) -> np.ndarray:
 def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: Sequence[str] | None = None,
              rows: int = 40, n: int = 4, refine_steps: int | None = None, sim: str = "mujoco", seed: int = 0,
              steps: int = SAMPLER_STEPS, guidance: float = GUIDANCE, methods: Sequence[str] = METHODS,
-             candidates: int = 1, critic: str | Path | None = None,
+             candidates: int = 1, critic: str | Path | None = None, skip_rows: int = 0,
              progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     from ..dataset import DatasetStore
     from ..plugins import registry
@@ -134,6 +143,8 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
         raise GraspNetError(f"--methods: unknown {', '.join(unknown)}; choose from {', '.join(METHODS)}")
     if candidates < 1:
         raise GraspNetError(f"--candidates {candidates}: give 1 or more")
+    if skip_rows < 0:
+        raise GraspNetError(f"--skip-rows {skip_rows}: give 0 or more")
     if candidates > 1 and refine_steps <= 0:
         raise GraspNetError("--candidates > 1 ranks refined grasps: give --refine > 0 (or --candidates 1)")
     model, codec, info = load_checkpoint(ckpt)
@@ -160,9 +171,7 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
         raise GraspNetError(f"--objects: no test rows for {', '.join(missing)} in {data_dir}")
     stores = {p: DatasetStore.open(p) for p in set(data.grasps["dataset"])}
     assets = {o: dataset_object(stores[test.loc[test["object"] == o, "dataset"].iloc[0]], o) for o in objects}
-    rng = np.random.default_rng(seed)
-    pick = rng.permutation(len(test))[:rows] if rows and rows < len(test) else np.arange(len(test))
-    test = test.iloc[np.sort(pick)].reset_index(drop=True)
+    test = test.iloc[pick_rows(len(test), rows, seed, skip_rows)].reset_index(drop=True)
     from ..reasoner import classify_states as classify  # ACC_GT: the Reasoner's type classifier
 
     train_df = data.split("train")
@@ -219,7 +228,7 @@ def evaluate(ckpt: str | Path, data_dir: str | Path | None = None, *, objects: S
     if "datagen" in methods:
         trials["datagen"] = _datagen_trials(stores, objects, hand, assets, classify, sim)
     out = {"schema": 1, "checkpoint": str(ckpt), "hand": hand.name, "data": str(data_dir), "objects": objects,
-           "rows": len(test), "n": n, "candidates": candidates, "refine_steps": refine_steps, "sim": sim,
+           "rows": len(test), "skip_rows": skip_rows, "n": n, "candidates": candidates, "refine_steps": refine_steps, "sim": sim,
            "sampler_steps": steps,
            "guidance": guidance, "methods": {}}
     for m in methods:

@@ -9,7 +9,9 @@ from typer.testing import CliRunner
 
 from omnidex_core.cli.main import app
 from omnidex_core.graspnet import default_checkpoint
-from omnidex_core.graspnet.evaluate import METHODS, summarise
+from omnidex_core.graspnet.evaluate import METHODS, pick_rows, summarise
+
+from graspnet_scenes import one_line_error, run_cli
 
 
 def test_summarise_both_denominators():
@@ -52,6 +54,17 @@ def test_eval_refuses_training_objects(tiny_checkpoint, tiny_data):
     res = CliRunner().invoke(app, ["graspnet", "eval", str(tiny_checkpoint), "--data", str(tiny_data),
                                    "--objects", "mug_000"])
     assert res.exit_code == 2 and "trained on" in res.output and "cup_000" in res.output
+    one_line_error(res, "trained on", "cup_000")  # the progress bar does not stay above the error
+
+
+def test_skip_rows_are_the_rows_an_evaluation_leaves_out(tiny_checkpoint, tiny_data):
+    evaluated, tuning = pick_rows(100, 60, seed=1), pick_rows(100, 40, seed=1, skip_rows=60)
+    assert len(evaluated) == 60 and len(tuning) == 40 and not set(evaluated) & set(tuning)
+    assert sorted([*evaluated, *tuning]) == list(range(100))
+    assert list(pick_rows(10, 40, seed=0)) == list(range(10))  # more rows asked than there are: all of them
+    assert list(pick_rows(100, 60, seed=1)) != list(pick_rows(100, 60, seed=2))
+    one_line_error(run_cli("graspnet", "eval", tiny_checkpoint, "--data", tiny_data, "--skip-rows", 999),
+                   "--skip-rows 999", "rows")
 
 
 def test_shipped_leap_checkpoint():
