@@ -37,9 +37,9 @@ CANDIDATES = 4
 SAMPLER_STEPS = 10
 
 #: Classifier-free guidance w (``--guidance``): the prediction is ``out_u + (1 + w) (out_c - out_u)``. Stronger
-#: guidance pushes the samples past the instruction's grasps. Refined samples that held in MuJoCo, on the 40
-#: held-out test rows ``graspnet eval --rows 60 --seed 1`` leaves out (8 each; docs/graspnet.md): 0.72 / 0.74 /
-#: 0.70 / 0.67 at w = 0.5 / 1 / 2 / 3 for a 32-epoch LEAP model, 0.77 / 0.69 at 1 / 2 for the shipped one
+#: guidance pushes the samples past the instruction's grasps: the shipped LEAP model's refined samples held 0.74 at
+#: w = 1 against 0.68 at 2 on the 40 test rows the reported evaluation leaves out (``graspnet eval --rows 40
+#: --skip-rows 60 --seed 1 --n 8 --candidates 1``, 320 trials; docs/graspnet.md)
 GUIDANCE = 1.0
 
 _LAZY = {"PointCloudEncoder": ".encoders", "TextEncoder": ".encoders", "TextEncoding": ".encoders",
